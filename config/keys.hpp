@@ -1,0 +1,51 @@
+// Every configuration key of cdem, declared once: its TOML path, the field it sets, its default,
+// unit, accepted range or choices, and its documentation. Parsing, validation, the resolved config
+// written to outputs and `cdem config --defaults` are all generated from this one list, so the
+// documentation cannot drift from the code (the deal.II ParameterHandler idea).
+#pragma once
+
+#include "core/settings.hpp"
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace cdem::config {
+
+struct Range {
+    std::optional<double> min, max;
+    bool min_open = false, max_open = false;   // strict bound when true
+    [[nodiscard]] bool contains(double v) const;
+    [[nodiscard]] std::string describe() const;   // e.g. "0 <= value < 1"
+};
+
+using Value = std::variant<double, std::int64_t, std::string>;
+using Target = std::variant<double*, std::int64_t*, std::string*>;
+
+struct Key {
+    std::string path;      // "solver.local_damping"
+    Target target;
+    Value default_value;
+    std::string unit;      // "1" for dimensionless
+    std::string doc;
+    Range range;                        // numbers
+    std::vector<std::string> choices;   // strings
+};
+
+// The keys bound to the fields of `s`.
+std::vector<Key> declare_keys(RunSettings& s);
+
+// Settings with every key at its default.
+RunSettings defaults();
+
+// Shortest text that reads back to the same double, always with a decimal point or exponent.
+std::string format_number(double v);
+
+// The settings as TOML: every key, in declaration order; with_docs adds unit, range and doc as
+// comments. Numbers are written in their shortest exact form, so reading the text back gives the
+// same bits.
+std::string to_toml(const RunSettings& s, bool with_docs);
+
+} // namespace cdem::config

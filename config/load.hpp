@@ -1,0 +1,28 @@
+// Reading settings: a TOML file (toml++) and `--set key=value` overrides onto the declared keys.
+// Every failure is a ConfigError whose message names the file (or the --set argument), the line
+// and column, the key, the value and what is accepted.
+#pragma once
+
+#include "core/settings.hpp"
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace cdem::config {
+
+class ConfigError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+// Defaults, then the file's keys, then the overrides in order.
+RunSettings load_file(const std::filesystem::path& file,
+                      const std::vector<std::string>& overrides = {});
+// The same from text; `source` names it in messages.
+RunSettings load_text(std::string_view text, std::string_view source,
+                      const std::vector<std::string>& overrides = {});
+
+} // namespace cdem::config

@@ -1,0 +1,9 @@
+add_library(cdem_core
+  boundary.cpp
+  bonding.cpp
+  lattice.cpp
+  step.cpp
+  uniaxial_tension.cpp
+  verification.cpp)
+target_include_directories(cdem_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(cdem_core PUBLIC cdem_flags)

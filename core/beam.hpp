@@ -1,0 +1,86 @@
+// The 2D co-rotational Euler–Bernoulli cohesive beam (MODEL.md §3) as one pure function:
+// geometry and parameters in, forces, torques, energy and section forces out. It reads and writes
+// no store, so tests call it directly and every loop over bonds calls the same code.
+#pragma once
+
+#include <cmath>
+#include <numbers>
+
+namespace cdem {
+
+// Maps an angle into (−π, π]. Exact for |a| < 3π, which is all a beam ever needs: the chord
+// rotation comes from atan2 (already in range) and the end rotations differ from it by a disk
+// rotation increment wrapped the same way.
+inline double wrap_angle(double a) {
+    constexpr double two_pi = 2.0 * std::numbers::pi;
+    if (a > std::numbers::pi) a -= two_pi;
+    else if (a <= -std::numbers::pi) a += two_pi;
+    return a;
+}
+
+struct BeamRest {
+    double length;         // L0
+    double dir_x, dir_y;   // unit vector of the chord at creation (α0)
+    double phi_i, phi_j;   // φ_i0, φ_j0
+};
+
+struct BeamSection {
+    double modulus;        // E_μ
+    double area;           // S
+    double second_moment;  // I
+};
+
+struct BeamResponse {
+    double fx, fy;                 // force on disk i; the force on j is its opposite
+    double torque_i, torque_j;     // torques on the disks
+    double energy;                 // strain energy U
+    double axial;                  // N, tension positive
+    double shear;                  // V = 6 E I (θ_i + θ_j) / L0²
+    double theta_i, theta_j;       // end rotations relative to the chord
+};
+
+// dx, dy: x_j − x_i; phi_i, phi_j: current disk rotations.
+//
+// Rotations: the chord rotation Δα is atan2 of the cross and dot products of the rest and current
+// chords, so it is exact for any angle in (−π, π]; the end rotations θ = wrap(φ − φ0 − Δα) keep a
+// rigid rotation of the pair at zero strain for rotations up to ±π.
+//
+// Transverse force: MODEL.md §3 writes F_i = N t̂ − V n̂. Here the transverse part is V L0/L, the
+// exact −∂U/∂x_i (Δα changes by δx·n̂/L). It differs from V by the axial strain only, but makes the
+// law conservative (energy tests) and balances angular momentum exactly:
+// M_i + M_j + (x_j − x_i) × F_j = −(6EI/L0)(θ_i+θ_j) + L·V L0/L = 0.
+inline BeamResponse beam_response(double dx, double dy, double phi_i, double phi_j,
+                                  const BeamRest& rest, const BeamSection& s) {
+    const double length = std::sqrt(dx * dx + dy * dy);
+    const double inv_length = 1.0 / length;
+    const double tx = dx * inv_length, ty = dy * inv_length;  // t̂
+    const double nx = -ty, ny = tx;                            // n̂ = t̂ rotated by +90°
+
+    const double cross = rest.dir_x * ty - rest.dir_y * tx;
+    const double dot = rest.dir_x * tx + rest.dir_y * ty;
+    const double chord_rotation = std::atan2(cross, dot);     // Δα ∈ (−π, π]
+
+    const double theta_i = wrap_angle(wrap_angle(phi_i - rest.phi_i) - chord_rotation);
+    const double theta_j = wrap_angle(wrap_angle(phi_j - rest.phi_j) - chord_rotation);
+
+    const double inv_l0 = 1.0 / rest.length;
+    const double stretch = length - rest.length;               // ΔL
+    const double axial_stiffness = s.modulus * s.area * inv_l0;          // E S / L0
+    const double bending_stiffness = 2.0 * s.modulus * s.second_moment * inv_l0;  // 2 E I / L0
+
+    BeamResponse r;
+    r.axial = axial_stiffness * stretch;
+    r.shear = 3.0 * bending_stiffness * (theta_i + theta_j) * inv_l0;  // 6 E I (θi+θj)/L0²
+    r.theta_i = theta_i;
+    r.theta_j = theta_j;
+    const double transverse = r.shear * rest.length * inv_length;       // V L0 / L
+    r.fx = r.axial * tx - transverse * nx;
+    r.fy = r.axial * ty - transverse * ny;
+    r.torque_i = -bending_stiffness * (2.0 * theta_i + theta_j);
+    r.torque_j = -bending_stiffness * (theta_i + 2.0 * theta_j);
+    r.energy = 0.5 * axial_stiffness * stretch * stretch +
+               bending_stiffness * (theta_i * theta_i + theta_i * theta_j + theta_j * theta_j);
+    return r;
+}
+
+} // namespace cdem

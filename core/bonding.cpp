@@ -1,0 +1,101 @@
+#include "bonding.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace cdem {
+
+namespace {
+bool within_gap(const Particles& p, std::size_t a, std::size_t b, double max_gap) {
+    const double dx = p.x[b] - p.x[a], dy = p.y[b] - p.y[a];
+    const double reach = p.radius[a] + p.radius[b] + max_gap;
+    return dx * dx + dy * dy <= reach * reach;
+}
+} // namespace
+
+std::vector<Pair> close_pairs_brute_force(const Particles& p, double max_gap) {
+    std::vector<Pair> pairs;
+    for (std::size_t a = 0; a < p.size(); ++a)
+        for (std::size_t b = a + 1; b < p.size(); ++b)
+            if (within_gap(p, a, b, max_gap))
+                pairs.emplace_back(static_cast<std::int32_t>(a), static_cast<std::int32_t>(b));
+    return pairs;
+}
+
+std::vector<Pair> close_pairs(const Particles& p, double max_gap) {
+    const std::size_t n = p.size();
+    if (n < 2) return {};
+    double xmin = p.x[0], xmax = p.x[0], ymin = p.y[0], ymax = p.y[0], rmax = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+        xmin = std::min(xmin, p.x[k]);
+        xmax = std::max(xmax, p.x[k]);
+        ymin = std::min(ymin, p.y[k]);
+        ymax = std::max(ymax, p.y[k]);
+        rmax = std::max(rmax, p.radius[k]);
+    }
+    const double cell = 2.0 * rmax + std::max(max_gap, 0.0);
+    const auto nx = static_cast<std::int64_t>((xmax - xmin) / cell) + 1;
+    const auto ny = static_cast<std::int64_t>((ymax - ymin) / cell) + 1;
+    auto cell_of = [&](std::size_t k) {
+        const auto cx = std::min<std::int64_t>(static_cast<std::int64_t>((p.x[k] - xmin) / cell), nx - 1);
+        const auto cy = std::min<std::int64_t>(static_cast<std::int64_t>((p.y[k] - ymin) / cell), ny - 1);
+        return std::pair{cx, cy};
+    };
+    // Counting sort of particle ids by cell: `start` indexes `sorted`, ids ascending within a cell.
+    std::vector<std::int64_t> start(static_cast<std::size_t>(nx * ny + 1), 0);
+    for (std::size_t k = 0; k < n; ++k) {
+        const auto [cx, cy] = cell_of(k);
+        ++start[static_cast<std::size_t>(cy * nx + cx + 1)];
+    }
+    for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+    std::vector<std::int32_t> sorted(n);
+    std::vector<std::int64_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t k = 0; k < n; ++k) {
+        const auto [cx, cy] = cell_of(k);
+        sorted[static_cast<std::size_t>(fill[static_cast<std::size_t>(cy * nx + cx)]++)] =
+            static_cast<std::int32_t>(k);
+    }
+    std::vector<Pair> pairs;
+    for (std::size_t a = 0; a < n; ++a) {
+        const auto [cx, cy] = cell_of(a);
+        for (std::int64_t gy = std::max<std::int64_t>(cy - 1, 0); gy <= std::min(cy + 1, ny - 1); ++gy)
+            for (std::int64_t gx = std::max<std::int64_t>(cx - 1, 0); gx <= std::min(cx + 1, nx - 1); ++gx) {
+                const auto c = static_cast<std::size_t>(gy * nx + gx);
+                for (auto s = start[c]; s < start[c + 1]; ++s) {
+                    const auto b = static_cast<std::size_t>(sorted[static_cast<std::size_t>(s)]);
+                    if (b > a && within_gap(p, a, b, max_gap))
+                        pairs.emplace_back(static_cast<std::int32_t>(a), static_cast<std::int32_t>(b));
+                }
+            }
+    }
+    std::sort(pairs.begin(), pairs.end());
+    return pairs;
+}
+
+void add_beams(const Particles& p, const std::vector<Pair>& pairs, const BeamMaterial& material,
+               Bonds& bonds) {
+    for (const auto& [i, j] : pairs) {
+        const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
+        const double length = std::sqrt(dx * dx + dy * dy);
+        const auto section = circular_section(material.radius_ratio, p.radius[i], p.radius[j]);
+        bonds.i.push_back(i);
+        bonds.j.push_back(j);
+        bonds.length0.push_back(length);
+        bonds.dir0_x.push_back(dx / length);
+        bonds.dir0_y.push_back(dy / length);
+        bonds.phi_i0.push_back(p.phi[i]);
+        bonds.phi_j0.push_back(p.phi[j]);
+        bonds.area.push_back(section.area);
+        bonds.second_moment.push_back(section.second_moment);
+        bonds.modulus.push_back(material.modulus);
+        bonds.state.push_back(BondState::intact);
+    }
+}
+
+double mean_radius(const Particles& p) {
+    double s = 0.0;
+    for (double r : p.radius) s += r;
+    return p.size() ? s / static_cast<double>(p.size()) : 0.0;
+}
+
+} // namespace cdem

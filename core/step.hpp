@@ -1,0 +1,56 @@
+// One explicit time step (MODEL.md §4) as a visible list of named stages. Each stage is a free
+// function over the stores, so a test can call any of them alone.
+//
+// Velocity Verlet, for translation and rotation alike:
+//   v(t+½) = v(t) + ½ Δt a(t);  x(t+1) = x(t) + Δt v(t+½);  forces at x(t+1);  v(t+1) = v(t+½) + ½ Δt a(t+1)
+// Damping acts on the force at x(t+1) with the mid-step velocity v(t+½), the only velocity known
+// then; without damping the scheme is the symplectic velocity Verlet.
+#pragma once
+
+#include "model.hpp"
+
+namespace cdem {
+
+// Stage 1: held DOFs of each set get the velocity that takes them from u(t) to u(t+Δt) exactly.
+void prescribe_boundary_velocities(std::vector<BoundarySet>& sets, Particles& p, double time,
+                                   double dt);
+// Stage 2: half kick of the free DOFs with the previous step's force, then drift of all DOFs.
+void kick_and_drift(Particles& p, double dt);
+// Stage 3.
+void clear_forces(Particles& p);
+// Stage 4: the one loop over beams (MODEL.md §3). Broken bonds carry no force.
+void accumulate_beam_forces(const Bonds& b, Particles& p);
+// Stage 5.
+void apply_point_loads(const std::vector<PointLoad>& loads, Particles& p);
+// Stage 6: reaction of each set = −(sum of internal and external forces on its members), read
+// before damping so that it is the force the support applies to the specimen.
+void measure_reactions(std::vector<BoundarySet>& sets, const Particles& p);
+// Stage 7: Cundall local damping F −= α |F| sign(v) per free DOF, then global viscous F −= c m v.
+void apply_damping(Particles& p, const Damping& d);
+// Stage 8: second half kick of the free DOFs.
+void kick(Particles& p, double dt);
+
+inline void step(Model& m) {
+    prescribe_boundary_velocities(m.boundaries, m.particles, m.time, m.dt);
+    kick_and_drift(m.particles, m.dt);
+    clear_forces(m.particles);
+    accumulate_beam_forces(m.bonds, m.particles);
+    apply_point_loads(m.loads, m.particles);
+    measure_reactions(m.boundaries, m.particles);
+    apply_damping(m.particles, m.damping);
+    kick(m.particles, m.dt);
+    m.time += m.dt;
+    ++m.step;
+}
+
+// Forces at the current positions without moving anything: the first step's kick needs a(0).
+void compute_initial_forces(Model& m);
+
+// Δt = c_Δt · min over intact bonds of √(m_min/k_ax) and √(J_min/k_rot), k_ax = E S/L0 and
+// k_rot = 4 E I/L0 (MODEL.md §4; the rotational bound is the tighter one for r̃_μ ≳ 0.7).
+double stable_time_step(const Particles& p, const Bonds& b, double safety);
+
+double kinetic_energy(const Particles& p);
+double beam_strain_energy(const Bonds& b, const Particles& p);
+
+} // namespace cdem

@@ -1,0 +1,48 @@
+// Quasi-static uniaxial tension of a specimen (MODEL.md §4, §5): the left edge is held in x (one
+// disk also in y, against rigid motion), the right edge is pulled in x with a ramped velocity,
+// the top and bottom edges are observed. E_M and ν_M come from the boundary sets at the end of the
+// relaxation; the quasi-static check compares the two reactions along the loading.
+#pragma once
+
+#include "model.hpp"
+#include "settings.hpp"
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+namespace cdem {
+
+struct CurveSample {
+    std::int64_t step;
+    double time;
+    double strain;            // ε_xx from the mean displacements of the left and right sets
+    double stress;            // σ_xx = right reaction / (H e)
+    double reaction_left;     // x reaction on the left set [N]
+    double reaction_right;    // x reaction on the right set [N]
+    double lateral_strain;    // ε_yy from the top and bottom sets
+    double kinetic_energy;    // [J]
+    double strain_energy;     // [J]
+};
+
+struct TensionResult {
+    std::vector<CurveSample> curve;
+    double youngs_modulus;       // E_M = σ_xx/ε_xx at the end of the relaxation [Pa]
+    double poisson_ratio;        // ν_M = −ε_yy/ε_xx
+    // Quasi-static checks (MODEL.md §4): largest |R_left + R_right| / |R_right| over the second
+    // half of the loading, and kinetic over strain energy at the end.
+    double reaction_mismatch;
+    double kinetic_to_strain;
+    double time_step;
+    double width, height;        // of the specimen's bounding box [m]
+    std::int64_t disks, bonds;
+    Model final_state;
+};
+
+using Progress = std::function<void(std::int64_t done, std::int64_t total)>;
+
+// Builds the specimen of `s`, bonds it, and runs the protocol. Pure: same settings, same bytes.
+Model build_tension_model(const RunSettings& s);
+TensionResult run_uniaxial_tension(const RunSettings& s, const Progress& progress = {});
+
+} // namespace cdem

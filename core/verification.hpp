@@ -1,0 +1,38 @@
+// Analytic verification cases: what `cdem validate` prints and what the tests assert. Each case
+// is a pure function returning the measured value, the reference, and the tolerance it is held to.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace cdem {
+
+struct VerificationResult {
+    std::string name;
+    std::string quantity;   // what `measured` is, with its unit
+    double measured;
+    double reference;
+    double tolerance;       // on |measured − reference| / |reference|, or absolute when reference = 0
+    bool pass;
+};
+
+// A straight chain of n bonded disks clamped at disk 0, tip force F ⟂ the chain, relaxed to static
+// equilibrium with local damping: tip deflection against F L³/(3 E_μ I). Euler–Bernoulli beam
+// elements are exact at the nodes, so the tolerance (0.5 %) only covers the relaxation.
+VerificationResult verify_cantilever();
+
+// Two bonded disks set vibrating in stretch, shear and bending with no damping, 10⁴ velocity-Verlet
+// steps at the default c_Δt: relative drift of the total energy, measured as the change of its
+// mean between the first and the last quarter of the run (the mean removes the bounded O(Δt²)
+// oscillation of a symplectic scheme, which is not a drift). Reference 0, tolerance 1e-6.
+VerificationResult verify_two_disk_energy();
+
+struct VerificationCase {
+    std::string name;
+    std::string description;
+    std::function<VerificationResult()> run;
+};
+const std::vector<VerificationCase>& verification_cases();
+
+} // namespace cdem

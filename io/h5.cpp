@@ -1,0 +1,157 @@
+#include "h5.hpp"
+
+namespace cdem::h5 {
+
+namespace {
+hid_t checked(hid_t id, const std::string& what) {
+    if (id < 0) throw H5Error("HDF5: cannot " + what);
+    return id;
+}
+void checked_status(herr_t status, const std::string& what) {
+    if (status < 0) throw H5Error("HDF5: cannot " + what);
+}
+
+Handle variable_string_type() {
+    Handle t(H5Tcopy(H5T_C_S1), H5Tclose, "copy the string type");
+    checked_status(H5Tset_size(t.id(), H5T_VARIABLE), "size a string type");
+    checked_status(H5Tset_cset(t.id(), H5T_CSET_UTF8), "set UTF-8");
+    return t;
+}
+
+template <class T>
+void write_array(hid_t parent, const std::string& name, const T* data,
+                 const std::vector<hsize_t>& shape, hid_t type) {
+    Handle space(H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr), H5Sclose,
+                 "create the dataspace of " + name);
+    Handle set(H5Dcreate2(parent, name.c_str(), type, space.id(), H5P_DEFAULT, H5P_DEFAULT,
+                          H5P_DEFAULT),
+               H5Dclose, "create dataset " + name);
+    checked_status(H5Dwrite(set.id(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data),
+                   "write dataset " + name);
+}
+
+template <class T>
+void write_scalar_attribute(hid_t object, const std::string& name, const T& value, hid_t type) {
+    Handle space(H5Screate(H5S_SCALAR), H5Sclose, "create a scalar dataspace");
+    Handle a(H5Acreate2(object, name.c_str(), type, space.id(), H5P_DEFAULT, H5P_DEFAULT),
+             H5Aclose, "create attribute " + name);
+    checked_status(H5Awrite(a.id(), type, &value), "write attribute " + name);
+}
+} // namespace
+
+Handle::Handle(hid_t id, herr_t (*close)(hid_t), const std::string& what)
+    : id_(checked(id, what)), close_(close) {}
+
+Handle& Handle::operator=(Handle&& o) noexcept {
+    if (this != &o) {
+        if (id_ >= 0 && close_) close_(id_);
+        id_ = o.id_;
+        close_ = o.close_;
+        o.id_ = H5I_INVALID_HID;
+    }
+    return *this;
+}
+
+Handle::~Handle() {
+    if (id_ >= 0 && close_) close_(id_);
+}
+
+void quiet_errors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+
+Handle create_file(const std::string& path) {
+    quiet_errors();
+    return Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
+                  "create file " + path);
+}
+
+Handle open_file_read(const std::string& path) {
+    quiet_errors();
+    return Handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose,
+                  "open file " + path);
+}
+
+Handle create_group(hid_t parent, const std::string& path) {
+    Handle links(H5Pcreate(H5P_LINK_CREATE), H5Pclose, "create link properties");
+    checked_status(H5Pset_create_intermediate_group(links.id(), 1), "set intermediate groups");
+    return Handle(H5Gcreate2(parent, path.c_str(), links.id(), H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+                  "create group " + path);
+}
+
+void write(hid_t parent, const std::string& name, const std::vector<double>& data,
+           const std::vector<hsize_t>& shape) {
+    write_array(parent, name, data.data(), shape, H5T_NATIVE_DOUBLE);
+}
+void write(hid_t parent, const std::string& name, const std::vector<std::int64_t>& data,
+           const std::vector<hsize_t>& shape) {
+    write_array(parent, name, data.data(), shape, H5T_NATIVE_INT64);
+}
+void write(hid_t parent, const std::string& name, const std::vector<std::int32_t>& data,
+           const std::vector<hsize_t>& shape) {
+    write_array(parent, name, data.data(), shape, H5T_NATIVE_INT32);
+}
+
+void attribute(hid_t object, const std::string& name, const std::string& value) {
+    const Handle type = variable_string_type();
+    const char* text = value.c_str();
+    write_scalar_attribute(object, name, text, type.id());
+}
+void attribute(hid_t object, const std::string& name, double value) {
+    write_scalar_attribute(object, name, value, H5T_NATIVE_DOUBLE);
+}
+void attribute(hid_t object, const std::string& name, std::int64_t value) {
+    write_scalar_attribute(object, name, value, H5T_NATIVE_INT64);
+}
+void attribute(hid_t object, const std::string& name, const std::vector<std::int32_t>& values) {
+    const hsize_t n = values.size();
+    Handle space(H5Screate_simple(1, &n, nullptr), H5Sclose, "create a dataspace");
+    Handle a(H5Acreate2(object, name.c_str(), H5T_NATIVE_INT32, space.id(), H5P_DEFAULT,
+                        H5P_DEFAULT),
+             H5Aclose, "create attribute " + name);
+    checked_status(H5Awrite(a.id(), H5T_NATIVE_INT32, values.data()), "write attribute " + name);
+}
+void attribute(hid_t object, const std::string& name, const std::vector<std::string>& values) {
+    const Handle type = variable_string_type();
+    std::vector<const char*> texts;
+    for (const auto& v : values) texts.push_back(v.c_str());
+    const hsize_t n = texts.size();
+    Handle space(H5Screate_simple(1, &n, nullptr), H5Sclose, "create a dataspace");
+    Handle a(H5Acreate2(object, name.c_str(), type.id(), space.id(), H5P_DEFAULT, H5P_DEFAULT),
+             H5Aclose, "create attribute " + name);
+    checked_status(H5Awrite(a.id(), type.id(), texts.data()), "write attribute " + name);
+}
+
+std::vector<double> read_doubles(hid_t parent, const std::string& name) {
+    Handle set(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), H5Dclose, "open dataset " + name);
+    Handle space(H5Dget_space(set.id()), H5Sclose, "read the dataspace of " + name);
+    const hssize_t n = H5Sget_simple_extent_npoints(space.id());
+    std::vector<double> data(static_cast<std::size_t>(n));
+    checked_status(H5Dread(set.id(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()),
+                   "read dataset " + name);
+    return data;
+}
+
+std::string read_string_attribute(hid_t object, const std::string& name) {
+    Handle a(H5Aopen(object, name.c_str(), H5P_DEFAULT), H5Aclose, "open attribute " + name);
+    const Handle type = variable_string_type();
+    char* text = nullptr;
+    checked_status(H5Aread(a.id(), type.id(), &text), "read attribute " + name);
+    std::string value = text ? text : "";
+    H5free_memory(text);
+    return value;
+}
+
+double read_double_attribute(hid_t object, const std::string& name) {
+    Handle a(H5Aopen(object, name.c_str(), H5P_DEFAULT), H5Aclose, "open attribute " + name);
+    double v = 0.0;
+    checked_status(H5Aread(a.id(), H5T_NATIVE_DOUBLE, &v), "read attribute " + name);
+    return v;
+}
+
+std::int64_t read_int_attribute(hid_t object, const std::string& name) {
+    Handle a(H5Aopen(object, name.c_str(), H5P_DEFAULT), H5Aclose, "open attribute " + name);
+    std::int64_t v = 0;
+    checked_status(H5Aread(a.id(), H5T_NATIVE_INT64, &v), "read attribute " + name);
+    return v;
+}
+
+} // namespace cdem::h5

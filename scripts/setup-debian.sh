@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package that cdem's build, tests, benchmarks, report and CI need.
+# The one list of packages of the project: scripts/main.sh, scripts/test.sh and .ci/run all call
+# this script. It is idempotent and quick when everything is already installed.
+set -euo pipefail
+
+packages=(
+  # toolchain
+  g++ cmake ninja-build pkg-config git
+  # core and command line
+  libeigen3-dev libboost-dev libboost-random-dev libboost-math-dev
+  libhdf5-dev hdf5-tools libtomlplusplus-dev libcli11-dev
+  xtensor-dev xtl-dev
+  libomp-dev libopenmpi-dev openmpi-bin
+  # tests and benchmarks
+  googletest libgtest-dev libgmock-dev libbenchmark-dev
+  # formatting and static checks
+  clang-format
+  # report figures and test fixtures (Debian's python3, not another interpreter on PATH)
+  python3 python3-numpy python3-h5py python3-scipy python3-matplotlib
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all ${#packages[@]} Debian packages present"
+  exit 0
+fi
+
+echo "setup: installing ${#missing[@]} Debian packages: ${missing[*]}"
+if [ "$(id -u)" -ne 0 ]; then
+  SUDO=sudo
+else
+  SUDO=
+fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

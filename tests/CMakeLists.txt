@@ -1,0 +1,22 @@
+include(GoogleTest)
+
+# One GoogleTest executable per test file; ctest runs each test case as its own test.
+function(cdem_test name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE cdem_config cdem_io Boost::headers GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    CDEM_BINARY="$<TARGET_FILE:cdem>"
+    CDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(${name} cdem)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+cdem_test(test_beam)
+cdem_test(test_bonding)
+cdem_test(test_step)
+cdem_test(test_verification)
+cdem_test(test_tension)
+cdem_test(test_determinism)
+cdem_test(test_config)
+cdem_test(test_run_file)
+cdem_test(test_cli)
