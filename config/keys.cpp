@@ -23,13 +23,16 @@ std::string format_number(double v) {
     return s;
 }
 
-std::string Range::describe() const {
+std::string Range::describe(bool integer) const {
+    auto bound = [&](double v) {
+        return integer ? std::to_string(static_cast<std::int64_t>(v)) : format_number(v);
+    };
     std::string s;
-    if (min) s += format_number(*min) + (min_open ? " < " : " <= ");
+    if (min) s += bound(*min) + (min_open ? " < " : " <= ");
     s += "value";
-    if (max) s += std::string(max_open ? " < " : " <= ") + format_number(*max);
+    if (max) s += std::string(max_open ? " < " : " <= ") + bound(*max);
     if (!min && !max) s += " finite";
-    return s;
+    return integer ? s + ", integer" : s;
 }
 
 namespace {
@@ -99,9 +102,13 @@ std::vector<Key> declare_keys(RunSettings& s) {
         number("loading.ramp_fraction", &s.loading.ramp_fraction, 0.2, "1",
          "share of the loading spent accelerating from rest (and decelerating to rest)",
          between(0.0, 0.5)),
-        number("loading.relax_steps", &s.loading.relax_steps, int64_t{10000}, "steps",
-         "time steps held at the final displacement before E_M and nu_M are read",
+        number("loading.relax_steps", &s.loading.relax_steps, int64_t{100000}, "steps",
+         "most time steps held at the final displacement before E_M and nu_M are read",
          between(0, 1e10)),
+        number("loading.relax_tolerance", &s.loading.relax_tolerance, 1e-8, "1",
+         "the relaxation ends when the norm of the unbalanced forces on free disks over the "
+         "pulling reaction falls below this (checked every record_every steps)",
+         open_closed(0.0, 1.0)),
         number("loading.record_every", &s.loading.record_every, int64_t{100}, "steps",
          "steps between two samples of the load-displacement curve", between(1, 1e10)),
     };
@@ -157,8 +164,7 @@ std::string to_toml(const RunSettings& settings, bool with_docs) {
             } else if (std::holds_alternative<std::string*>(key.target)) {
                 out << "any string";
             } else {
-                out << key.range.describe();
-                if (std::holds_alternative<std::int64_t*>(key.target)) out << ", integer";
+                out << key.range.describe(std::holds_alternative<std::int64_t*>(key.target));
             }
             out << "\n";
         }

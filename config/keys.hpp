@@ -18,7 +18,8 @@ struct Range {
     std::optional<double> min, max;
     bool min_open = false, max_open = false;   // strict bound when true
     [[nodiscard]] bool contains(double v) const;
-    [[nodiscard]] std::string describe() const;   // e.g. "0 <= value < 1"
+    // e.g. "0.0 <= value < 1.0"; integer bounds as integers ("2 <= value <= 1000000, integer")
+    [[nodiscard]] std::string describe(bool integer = false) const;
 };
 
 using Value = std::variant<double, std::int64_t, std::string>;

@@ -98,10 +98,13 @@ void assign(const Key& key, const toml::node& node, const std::string& at) {
                          (std::is_same_v<T, std::int64_t> ? "an integer" : "a number") + ", got " +
                          describe_node(node));
                 }
-                if (!key.range.contains(number))
-                    fail("= " + describe_node(node).substr(describe_node(node).find(' ') + 1) +
-                         " is out of range [" + key.unit + "]; accepted: " + key.range.describe() +
-                         (std::is_same_v<T, std::int64_t> ? ", integer" : ""));
+                if (!key.range.contains(number)) {
+                    const std::string text = describe_node(node);
+                    const bool dimensionless = key.unit == "1" || key.unit == "-";
+                    fail("= " + text.substr(text.find(' ') + 1) +
+                         (dimensionless ? "" : " " + key.unit) + " is out of range; accepted: " +
+                         key.range.describe(std::is_same_v<T, std::int64_t>));
+                }
             }
         },
         key.target);
@@ -113,6 +116,7 @@ void apply_table(const toml::table& table, const std::string& prefix, std::strin
     for (const auto& [name, node] : table) {
         const std::string path = prefix.empty() ? std::string(name.str()) : prefix + "." + std::string(name.str());
         const std::string at = where(source, node.source());
+        const std::string key_at = where(source, name.source());
         const auto key = std::find_if(keys.begin(), keys.end(), [&](const Key& k) { return k.path == path; });
         if (key != keys.end()) {
             assign(*key, node, at);
@@ -126,9 +130,9 @@ void apply_table(const toml::table& table, const std::string& prefix, std::strin
             continue;
         }
         if (is_table_prefix)
-            throw ConfigError(at + ": '" + path + "' must be a table [" + path + "], got " +
+            throw ConfigError(key_at + ": '" + path + "' must be a table [" + path + "], got " +
                               describe_node(node));
-        throw ConfigError(at + ": " + unknown_key_message(path, keys));
+        throw ConfigError(key_at + ": " + unknown_key_message(path, keys));
     }
 }
 

@@ -43,7 +43,8 @@ struct LoadingSettings {
     double strain;               // imposed nominal strain ε_xx at the end of loading
     std::int64_t steps;          // steps of the loading phase
     double ramp_fraction;        // share of the loading spent accelerating (and decelerating)
-    std::int64_t relax_steps;    // steps held at the final displacement
+    std::int64_t relax_steps;    // most steps held at the final displacement
+    double relax_tolerance;      // relaxation ends when the unbalanced force ratio falls below
     std::int64_t record_every;   // steps between two samples of the curve
 };
 

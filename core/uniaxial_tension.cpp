@@ -19,6 +19,17 @@ double set_strain(const Particles& p, const BoundarySet& a, const BoundarySet& b
 }
 } // namespace
 
+double unbalanced_force_ratio(const Model& m, const BoundarySet& set) {
+    const Particles& p = m.particles;
+    double sum = 0.0;
+    for (std::size_t k = 0; k < p.size(); ++k) {
+        if (!(p.held[k] & dof::x)) sum += p.fx[k] * p.fx[k];
+        if (!(p.held[k] & dof::y)) sum += p.fy[k] * p.fy[k];
+    }
+    const double load = std::hypot(set.reaction_x, set.reaction_y);
+    return load > 0.0 ? std::sqrt(sum) / load : std::sqrt(sum);
+}
+
 Model build_tension_model(const RunSettings& s) {
     Model m;
     m.particles = triangular_lattice({s.specimen.columns, s.specimen.rows, s.specimen.disk_radius,
@@ -82,7 +93,8 @@ TensionResult run_uniaxial_tension(const RunSettings& s, const Progress& progres
     compute_initial_forces(m);
     sample();
     out.reaction_mismatch = 0.0;
-    while (m.step < total) {
+    out.relaxed = false;
+    while (m.step < total && !out.relaxed) {
         step(m);
         const bool loading_second_half = m.step > s.loading.steps / 2 && m.step <= s.loading.steps;
         if (loading_second_half) {
@@ -95,8 +107,13 @@ TensionResult run_uniaxial_tension(const RunSettings& s, const Progress& progres
         if (m.step % s.loading.record_every == 0 || m.step == total) {
             sample();
             if (progress) progress(m.step, total);
+            out.relaxed = m.step >= s.loading.steps &&
+                          unbalanced_force_ratio(m, m.boundaries[right]) < s.loading.relax_tolerance;
         }
     }
+    if (out.relaxed && progress) progress(total, total);
+    if (out.curve.back().step != m.step) sample();
+    out.unbalanced_force_ratio = unbalanced_force_ratio(m, m.boundaries[right]);
     const CurveSample& last = out.curve.back();
     out.youngs_modulus = last.stress / last.strain;
     out.poisson_ratio = -last.lateral_strain / last.strain;

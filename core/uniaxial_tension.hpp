@@ -33,11 +33,19 @@ struct TensionResult {
     // half of the loading, and kinetic over strain energy at the end.
     double reaction_mismatch;
     double kinetic_to_strain;
+    // Static equilibrium at the end: ‖unbalanced force on free DOFs‖ / |R_right|, and whether it
+    // fell below loading.relax_tolerance within loading.relax_steps.
+    double unbalanced_force_ratio;
+    bool relaxed;
     double time_step;
     double width, height;        // of the specimen's bounding box [m]
     std::int64_t disks, bonds;
     Model final_state;
 };
+
+// ‖F‖ over the free translational DOFs divided by |reaction| of `set`. The stored forces include
+// damping, which scales each by a factor in [1 − α, 1 + α]: a bounded, conservative measure.
+double unbalanced_force_ratio(const Model& m, const BoundarySet& set);
 
 using Progress = std::function<void(std::int64_t done, std::int64_t total)>;
 

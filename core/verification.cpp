@@ -64,24 +64,32 @@ VerificationResult verify_cantilever() {
 VerificationResult verify_two_disk_energy() {
     Model m = chain(2, 1.0);
     m.dt = stable_time_step(m.particles, m.bonds, default_safety);
-    // Initial velocities exciting every mode: stretch, shear and bending, with zero net momentum.
-    const double v = 1e-3;
+    // Initial velocities exciting every mode (stretch, shear, bending) with zero net momentum,
+    // large enough (strain ~1e-2) that a non-conservative law shows: with the MODEL.md §3 shear V
+    // in place of the exact V L0/L the drift measured here is ~9e-6, with the exact law ~1e-9.
+    const double v = 3.0;
     m.particles.vx = {-v, v};
     m.particles.vy = {0.5 * v, -0.5 * v};
     m.particles.omega = {3.0 * v / radius, -1.0 * v / radius};
     compute_initial_forces(m);
 
+    // Velocity Verlet keeps a bounded O(Δt²) oscillation of the energy (2.5e-3 here), which is
+    // not a drift. Hann-weighted means over the first and last quarters remove it (their leakage
+    // falls as the cube of the number of periods), so what remains is the secular trend.
     constexpr int steps = 10000;
     constexpr int quarter = steps / 4;
-    double first = 0.0, last = 0.0;
+    auto hann = [](int k) {
+        return 0.5 - 0.5 * std::cos(2.0 * std::numbers::pi * (k + 0.5) / quarter);
+    };
+    double first = 0.0, last = 0.0, weights = 0.0;
     const double e0 = kinetic_energy(m.particles) + beam_strain_energy(m.bonds, m.particles);
-    for (int s = 1; s <= steps; ++s) {
+    for (int s = 0; s < steps; ++s) {
         step(m);
         const double e = kinetic_energy(m.particles) + beam_strain_energy(m.bonds, m.particles);
-        if (s <= quarter) first += e;
-        if (s > steps - quarter) last += e;
+        if (s < quarter) first += hann(s) * e, weights += hann(s);
+        if (s >= steps - quarter) last += hann(s - (steps - quarter)) * e;
     }
-    const double drift = std::abs(last - first) / quarter / e0;
+    const double drift = std::abs(last - first) / weights / e0;
     return judged("two_disk_energy", "relative energy drift [-]", drift, 0.0, 1e-6);
 }
 

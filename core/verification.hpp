@@ -24,8 +24,9 @@ VerificationResult verify_cantilever();
 
 // Two bonded disks set vibrating in stretch, shear and bending with no damping, 10⁴ velocity-Verlet
 // steps at the default c_Δt: relative drift of the total energy, measured as the change of its
-// mean between the first and the last quarter of the run (the mean removes the bounded O(Δt²)
-// oscillation of a symplectic scheme, which is not a drift). Reference 0, tolerance 1e-6.
+// Hann-weighted mean between the first and the last quarter of the run (the weighted mean removes
+// the bounded O(Δt²) oscillation of a symplectic scheme, which is not a drift). Reference 0,
+// tolerance 1e-6.
 VerificationResult verify_two_disk_energy();
 
 struct VerificationCase {

@@ -18,12 +18,21 @@ Handle variable_string_type() {
     return t;
 }
 
+// HDF5 stamps object headers with modification times by default; without them the same run
+// writes the same bytes, which the determinism tests compare.
+Handle untimed(hid_t property_class) {
+    Handle p(H5Pcreate(property_class), H5Pclose, "create object properties");
+    checked_status(H5Pset_obj_track_times(p.id(), 0), "turn off object time stamps");
+    return p;
+}
+
 template <class T>
 void write_array(hid_t parent, const std::string& name, const T* data,
                  const std::vector<hsize_t>& shape, hid_t type) {
     Handle space(H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr), H5Sclose,
                  "create the dataspace of " + name);
-    Handle set(H5Dcreate2(parent, name.c_str(), type, space.id(), H5P_DEFAULT, H5P_DEFAULT,
+    const Handle properties = untimed(H5P_DATASET_CREATE);
+    Handle set(H5Dcreate2(parent, name.c_str(), type, space.id(), H5P_DEFAULT, properties.id(),
                           H5P_DEFAULT),
                H5Dclose, "create dataset " + name);
     checked_status(H5Dwrite(set.id(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data),
@@ -73,7 +82,8 @@ Handle open_file_read(const std::string& path) {
 Handle create_group(hid_t parent, const std::string& path) {
     Handle links(H5Pcreate(H5P_LINK_CREATE), H5Pclose, "create link properties");
     checked_status(H5Pset_create_intermediate_group(links.id(), 1), "set intermediate groups");
-    return Handle(H5Gcreate2(parent, path.c_str(), links.id(), H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+    const Handle properties = untimed(H5P_GROUP_CREATE);
+    return Handle(H5Gcreate2(parent, path.c_str(), links.id(), properties.id(), H5P_DEFAULT), H5Gclose,
                   "create group " + path);
 }
 

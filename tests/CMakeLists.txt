@@ -20,3 +20,9 @@ cdem_test(test_determinism)
 cdem_test(test_config)
 cdem_test(test_run_file)
 cdem_test(test_cli)
+
+# The run file as Python users open it (h5py from Debian's python3).
+add_test(NAME h5py_reads_the_run_file
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_run_file.py $<TARGET_FILE:cdem>
+                 ${PROJECT_SOURCE_DIR}/configs/demo/lattice_tension.toml
+                 ${CMAKE_CURRENT_BINARY_DIR}/h5py_check)

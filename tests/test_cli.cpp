@@ -1,1 +1,144 @@
+// The `cdem` command as a user meets it: help on every command, exit status 2 and a clear message
+// for bad input with nothing left behind, JSON outputs, and files other tools open.
+#include "config/keys.hpp"
+#include "config/load.hpp"
+
 #include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sys/wait.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Outcome {
+    int status;
+    std::string output;   // stdout and stderr
+};
+
+Outcome run(const std::string& arguments) {
+    const std::string command = std::string(CDEM_BINARY) + " " + arguments + " 2>&1";
+    FILE* pipe = popen(command.c_str(), "r");
+    if (!pipe) return {-1, "popen failed"};
+    std::string output;
+    char buffer[4096];
+    while (const std::size_t n = fread(buffer, 1, sizeof buffer, pipe)) output.append(buffer, n);
+    const int status = pclose(pipe);
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+class Cli : public ::testing::Test {
+protected:
+    void SetUp() override {
+        dir_ = fs::temp_directory_path() /
+               ("cdem_test_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+        fs::remove_all(dir_);
+        fs::create_directories(dir_);
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+    fs::path file(const std::string& name, const std::string& text) {
+        const fs::path p = dir_ / name;
+        std::ofstream(p) << text;
+        return p;
+    }
+    fs::path dir_;
+};
+
+const std::string small = " --set specimen.columns=8 --set specimen.rows=5 --set loading.steps=500"
+                          " --set loading.relax_steps=500";
+
+#define EXPECT_CONTAINS(haystack, needle)                                                          \
+    EXPECT_NE(std::string(haystack).find(needle), std::string::npos)                               \
+        << "output: " << (haystack) << "\nexpected to contain: " << (needle)
+
+TEST_F(Cli, HelpOnEveryCommand) {
+    const auto top = run("--help");
+    EXPECT_EQ(top.status, 0);
+    for (const char* sub : {"run", "validate", "config"}) {
+        EXPECT_CONTAINS(top.output, sub);
+        const auto help = run(std::string(sub) + " --help");
+        EXPECT_EQ(help.status, 0) << sub;
+        EXPECT_CONTAINS(help.output, "Usage");
+    }
+}
+
+TEST_F(Cli, NoOrUnknownSubcommandIsExitTwo) {
+    EXPECT_EQ(run("").status, 2);
+    EXPECT_EQ(run("frobnicate").status, 2);
+}
+
+TEST_F(Cli, BadConfigIsExitTwoWithFileLineAndNoOutputLeft) {
+    const auto cfg = file("bad.toml", "[solver]\nlocal_damping = 1.5\n");
+    const fs::path out = dir_ / "out.h5";
+    const auto r = run("run " + cfg.string() + " -o " + out.string());
+    EXPECT_EQ(r.status, 2);
+    EXPECT_CONTAINS(r.output, cfg.string() + ":2:17: key 'solver.local_damping' = 1.5 is out of range");
+    EXPECT_FALSE(fs::exists(out));
+    EXPECT_FALSE(fs::exists(out.string() + ".partial"));
+    EXPECT_FALSE(fs::exists(dir_ / "out.xdmf"));
+}
+
+TEST_F(Cli, TomlSyntaxErrorIsExitTwo) {
+    const auto cfg = file("syntax.toml", "[solver\nlocal_damping = 0.5\n");
+    const auto r = run("run " + cfg.string() + " -o " + (dir_ / "out.h5").string());
+    EXPECT_EQ(r.status, 2);
+    EXPECT_CONTAINS(r.output, cfg.string() + ":1:");
+    EXPECT_CONTAINS(r.output, "TOML syntax error");
+}
+
+TEST_F(Cli, MissingConfigAndMissingOutputFolderAreExitTwo) {
+    EXPECT_EQ(run("run " + (dir_ / "none.toml").string() + " -o x.h5").status, 2);
+    const auto cfg = file("ok.toml", "");
+    const auto r = run("run " + cfg.string() + " -o " + (dir_ / "no" / "out.h5").string() + small);
+    EXPECT_EQ(r.status, 2);
+    EXPECT_CONTAINS(r.output, "does not exist");
+}
+
+TEST_F(Cli, BadSetIsExitTwo) {
+    const auto cfg = file("ok.toml", "");
+    const auto r = run("run " + cfg.string() + " -o " + (dir_ / "o.h5").string() + " --set loading.stepz=3");
+    EXPECT_EQ(r.status, 2);
+    EXPECT_CONTAINS(r.output, "--set loading.stepz=3: unknown key 'loading.stepz' (did you mean 'loading.steps'?)");
+}
+
+TEST_F(Cli, RunWritesTheFileAndPrintsJson) {
+    const auto cfg = file("ok.toml", "[solver]\nlocal_damping = 0.7\n");
+    const fs::path out = dir_ / "run.h5";
+    const auto r = run("run " + cfg.string() + " -o " + out.string() + small + " --json");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_CONTAINS(r.output, "\"youngs_modulus\": ");
+    EXPECT_CONTAINS(r.output, "\"poisson_ratio\": ");
+    EXPECT_TRUE(fs::exists(out));
+    EXPECT_TRUE(fs::exists(dir_ / "run.xdmf"));
+    if (fs::exists("/usr/bin/h5dump")) {
+        const int status = std::system(("/usr/bin/h5dump -H " + out.string() + " >/dev/null").c_str());
+        EXPECT_EQ(status, 0) << "h5dump cannot read the run file";
+    }
+}
+
+TEST_F(Cli, ValidateJsonListsEveryCase) {
+    const auto r = run("validate --json");
+    EXPECT_EQ(r.status, 0) << r.output;
+    for (const char* name : {"cantilever", "two_disk_energy"})
+        EXPECT_CONTAINS(r.output, std::string("\"name\": \"") + name + "\"");
+    EXPECT_CONTAINS(r.output, "\"pass\": true");
+    EXPECT_EQ(r.output.find("\"pass\": false"), std::string::npos);
+    EXPECT_EQ(run("validate no_such_case").status, 2);
+}
+
+TEST_F(Cli, ConfigDefaultsIsAValidConfigWithEveryKey) {
+    const auto r = run("config --defaults");
+    ASSERT_EQ(r.status, 0);
+    const auto back = cdem::config::load_text(r.output, "defaults");
+    EXPECT_EQ(cdem::config::to_toml(back, false), cdem::config::to_toml(cdem::config::defaults(), false));
+    cdem::RunSettings s{};
+    for (const auto& key : cdem::config::declare_keys(s)) {
+        const std::string leaf = key.path.substr(key.path.find('.') + 1);
+        EXPECT_CONTAINS(r.output, leaf + " = ");
+    }
+}
+
+} // namespace
