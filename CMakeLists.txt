@@ -17,7 +17,7 @@ option(CDEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer
 # --- Dependencies: Debian 12 packages only (scripts/setup-debian.sh installs them) -------------
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED CONFIG COMPONENTS random)
-find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(HDF5 REQUIRED COMPONENTS C CXX)
 find_package(xtensor REQUIRED CONFIG)
 find_package(tomlplusplus REQUIRED CONFIG)
 find_package(CLI11 REQUIRED CONFIG)

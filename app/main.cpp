@@ -20,7 +20,8 @@ namespace {
 constexpr int exit_bad_input = 2;
 
 std::string json_number(double v) {
-    if (!std::isfinite(v)) return "null";
+    if (!std::isfinite(v))
+        return "null";
     return cdem::config::format_number(v);
 }
 
@@ -74,17 +75,20 @@ int validate_command(const std::vector<std::string>& names, bool json) {
     const auto& cases = cdem::verification_cases();
     std::vector<const cdem::VerificationCase*> chosen;
     for (const auto& n : names) {
-        const auto it = std::find_if(cases.begin(), cases.end(), [&](auto& c) { return c.name == n; });
+        const auto it =
+            std::find_if(cases.begin(), cases.end(), [&](auto& c) { return c.name == n; });
         if (it == cases.end()) {
             std::cerr << "error: unknown verification case '" << n << "'; accepted:";
-            for (const auto& c : cases) std::cerr << " " << c.name;
+            for (const auto& c : cases)
+                std::cerr << " " << c.name;
             std::cerr << "\n";
             return exit_bad_input;
         }
         chosen.push_back(&*it);
     }
     if (chosen.empty())
-        for (const auto& c : cases) chosen.push_back(&c);
+        for (const auto& c : cases)
+            chosen.push_back(&c);
     bool all_pass = true;
     std::ostringstream js;
     js << "[";
@@ -92,8 +96,8 @@ int validate_command(const std::vector<std::string>& names, bool json) {
         const auto r = chosen[k]->run();
         all_pass = all_pass && r.pass;
         if (json) {
-            js << (k ? ", " : "") << "{\"name\": \"" << r.name << "\", \"quantity\": \"" << r.quantity
-               << "\", \"measured\": " << json_number(r.measured)
+            js << (k ? ", " : "") << "{\"name\": \"" << r.name << "\", \"quantity\": \""
+               << r.quantity << "\", \"measured\": " << json_number(r.measured)
                << ", \"reference\": " << json_number(r.reference)
                << ", \"tolerance\": " << json_number(r.tolerance)
                << ", \"pass\": " << (r.pass ? "true" : "false") << "}";
@@ -103,7 +107,8 @@ int validate_command(const std::vector<std::string>& names, bool json) {
                         r.pass ? "PASS" : "FAIL");
         }
     }
-    if (json) std::cout << js.str() << "]\n";
+    if (json)
+        std::cout << js.str() << "]\n";
     return all_pass ? 0 : 1;
 }
 
@@ -124,7 +129,8 @@ int main(int argc, char** argv) {
         ->required()
         ->check(CLI::ExistingFile);
     run->add_option("-o,--output", output, "output HDF5 file")->required();
-    run->add_option("--set", overrides, "override a config key, e.g. --set solver.local_damping=0.5")
+    run->add_option("--set", overrides,
+                    "override a config key, e.g. --set solver.local_damping=0.5")
         ->take_all();
     run->add_flag("--json", json, "print the summary as JSON");
     run->add_flag("-q,--quiet", quiet, "no progress bar");
@@ -153,7 +159,8 @@ int main(int argc, char** argv) {
     }
 
     try {
-        if (*run) return run_command(config_path, output, overrides, json, quiet);
+        if (*run)
+            return run_command(config_path, output, overrides, json, quiet);
         if (*validate) {
             if (list) {
                 for (const auto& c : cdem::verification_cases())

@@ -10,13 +10,14 @@
 namespace cdem::app {
 
 class ProgressBar {
-public:
+  public:
     ProgressBar(std::string label, bool quiet)
         : label_(std::move(label)), quiet_(quiet), tty_(isatty(STDERR_FILENO) != 0),
           start_(std::chrono::steady_clock::now()) {}
 
     void update(std::int64_t done, std::int64_t total) {
-        if (quiet_ || total <= 0) return;
+        if (quiet_ || total <= 0)
+            return;
         const double fraction = static_cast<double>(done) / static_cast<double>(total);
         const double elapsed =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
@@ -28,7 +29,8 @@ public:
                          label_.c_str(), std::string(filled, '#').c_str(),
                          std::string(width - filled, '.').c_str(), static_cast<int>(100 * fraction),
                          static_cast<long long>(done), static_cast<long long>(total), elapsed, eta);
-            if (done >= total) std::fputc('\n', stderr);
+            if (done >= total)
+                std::fputc('\n', stderr);
         } else {
             const int decile = static_cast<int>(10 * fraction);
             if (decile > last_decile_) {
@@ -41,7 +43,7 @@ public:
         std::fflush(stderr);
     }
 
-private:
+  private:
     std::string label_;
     bool quiet_, tty_;
     std::chrono::steady_clock::time_point start_;

@@ -8,9 +8,12 @@
 namespace cdem::config {
 
 bool Range::contains(double v) const {
-    if (!std::isfinite(v)) return false;
-    if (min && (min_open ? !(v > *min) : !(v >= *min))) return false;
-    if (max && (max_open ? !(v < *max) : !(v <= *max))) return false;
+    if (!std::isfinite(v))
+        return false;
+    if (min && (min_open ? !(v > *min) : !(v >= *min)))
+        return false;
+    if (max && (max_open ? !(v < *max) : !(v <= *max)))
+        return false;
     return true;
 }
 
@@ -19,7 +22,8 @@ std::string format_number(double v) {
     auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
     std::string s(buf, end);
     // Keep floats recognisable as TOML floats.
-    if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+    if (s.find_first_of(".eEn") == std::string::npos)
+        s += ".0";
     return s;
 }
 
@@ -28,19 +32,32 @@ std::string Range::describe(bool integer) const {
         return integer ? std::to_string(static_cast<std::int64_t>(v)) : format_number(v);
     };
     std::string s;
-    if (min) s += bound(*min) + (min_open ? " < " : " <= ");
+    if (min)
+        s += bound(*min) + (min_open ? " < " : " <= ");
     s += "value";
-    if (max) s += std::string(max_open ? " < " : " <= ") + bound(*max);
-    if (!min && !max) s += " finite";
+    if (max)
+        s += std::string(max_open ? " < " : " <= ") + bound(*max);
+    if (!min && !max)
+        s += " finite";
     return integer ? s + ", integer" : s;
 }
 
 namespace {
-Range at_least(double v) { return {v, std::nullopt, false, false}; }
-Range above(double v) { return {v, std::nullopt, true, false}; }
-Range between(double a, double b) { return {a, b, false, false}; }
-Range from_below(double a, double b) { return {a, b, false, true}; }   // [a, b)
-Range open_closed(double a, double b) { return {a, b, true, false}; }  // (a, b]
+Range at_least(double v) {
+    return {v, std::nullopt, false, false};
+}
+Range above(double v) {
+    return {v, std::nullopt, true, false};
+}
+Range between(double a, double b) {
+    return {a, b, false, false};
+}
+Range from_below(double a, double b) {
+    return {a, b, false, true};
+} // [a, b)
+Range open_closed(double a, double b) {
+    return {a, b, true, false};
+} // (a, b]
 
 template <class T>
 Key number(std::string path, T* field, T value, std::string unit, std::string doc, Range range) {
@@ -60,57 +77,58 @@ std::vector<Key> declare_keys(RunSettings& s) {
                "specimen builder: a regular triangular lattice of equal disks in contact",
                {"triangular_lattice"}),
         number("specimen.columns", &s.specimen.columns, int64_t{40}, "disks",
-         "disks in an even row of the lattice (odd rows hold one fewer)", between(2, 1e6)),
+               "disks in an even row of the lattice (odd rows hold one fewer)", between(2, 1e6)),
         number("specimen.rows", &s.specimen.rows, int64_t{23}, "rows", "rows of the lattice",
-         between(2, 1e6)),
+               between(2, 1e6)),
         number("specimen.disk_radius", &s.specimen.disk_radius, 1e-3, "m", "disk radius R",
-         above(0.0)),
+               above(0.0)),
         number("specimen.thickness", &s.specimen.thickness, 1.0, "m",
-         "specimen thickness e; disks are cylinders of this length (MODEL.md §1)", above(0.0)),
+               "specimen thickness e; disks are cylinders of this length (MODEL.md §1)",
+               above(0.0)),
         // [material] -----------------------------------------------------------------------
         number("material.density", &s.material.density, 3950.0, "kg/m^3",
-         "density rho of the disks (alumina, MODEL.md §5)", above(0.0)),
+               "density rho of the disks (alumina, MODEL.md §5)", above(0.0)),
         number("material.beam_modulus", &s.material.beam_modulus, 370e9, "Pa",
-         "Young's modulus E_mu of the beams (a micro parameter: calibration maps it to E_M)",
-         above(0.0)),
+               "Young's modulus E_mu of the beams (a micro parameter: calibration maps it to E_M)",
+               above(0.0)),
         number("material.beam_radius_ratio", &s.material.beam_radius_ratio, 1.0, "1",
-         "beam radius r_mu over the mean radius of its two disks (MODEL.md §3)",
-         open_closed(0.0, 2.0)),
+               "beam radius r_mu over the mean radius of its two disks (MODEL.md §3)",
+               open_closed(0.0, 2.0)),
         // [bonding] ------------------------------------------------------------------------
         number("bonding.gap_tolerance", &s.bonding.gap_tolerance, 1e-6, "1",
-         "pairs with gap <= gap_tolerance * mean radius are bonded (MODEL.md §2)",
-         between(0.0, 1.0)),
+               "pairs with gap <= gap_tolerance * mean radius are bonded (MODEL.md §2)",
+               between(0.0, 1.0)),
         // [solver] -------------------------------------------------------------------------
         number("solver.time_step_safety", &s.solver.time_step_safety, 0.1, "1",
-         "c_dt: time step = c_dt * min over bonds of sqrt(m/k_axial), sqrt(J/k_rotation) "
-         "(MODEL.md §4)",
-         open_closed(0.0, 1.0)),
+               "c_dt: time step = c_dt * min over bonds of sqrt(m/k_axial), sqrt(J/k_rotation) "
+               "(MODEL.md §4)",
+               open_closed(0.0, 1.0)),
         number("solver.local_damping", &s.solver.damping.local, 0.7, "1",
-         "Cundall local damping coefficient alpha (MODEL.md §4)", from_below(0.0, 1.0)),
+               "Cundall local damping coefficient alpha (MODEL.md §4)", from_below(0.0, 1.0)),
         number("solver.viscous_damping", &s.solver.damping.viscous, 0.0, "1/s",
-         "global viscous damping c: force -= c m v, torque -= c J omega", at_least(0.0)),
+               "global viscous damping c: force -= c m v, torque -= c J omega", at_least(0.0)),
         // [boundary] -----------------------------------------------------------------------
         number("boundary.depth", &s.boundary.depth, 0.25, "mean diameters",
-         "a disk belongs to an edge's set when its rim is within depth of that edge",
-         between(0.0, 10.0)),
+               "a disk belongs to an edge's set when its rim is within depth of that edge",
+               between(0.0, 10.0)),
         // [loading] ------------------------------------------------------------------------
         number("loading.strain", &s.loading.strain, 1e-4, "1",
-         "nominal strain imposed on the right edge at the end of the loading",
-         open_closed(0.0, 0.1)),
+               "nominal strain imposed on the right edge at the end of the loading",
+               open_closed(0.0, 0.1)),
         number("loading.steps", &s.loading.steps, int64_t{20000}, "steps",
-         "time steps of the loading phase (sets the loading rate)", between(1, 1e10)),
+               "time steps of the loading phase (sets the loading rate)", between(1, 1e10)),
         number("loading.ramp_fraction", &s.loading.ramp_fraction, 0.2, "1",
-         "share of the loading spent accelerating from rest (and decelerating to rest)",
-         between(0.0, 0.5)),
+               "share of the loading spent accelerating from rest (and decelerating to rest)",
+               between(0.0, 0.5)),
         number("loading.relax_steps", &s.loading.relax_steps, int64_t{100000}, "steps",
-         "most time steps held at the final displacement before E_M and nu_M are read",
-         between(0, 1e10)),
+               "most time steps held at the final displacement before E_M and nu_M are read",
+               between(0, 1e10)),
         number("loading.relax_tolerance", &s.loading.relax_tolerance, 1e-8, "1",
-         "the relaxation ends when the norm of the unbalanced forces on free disks over the "
-         "pulling reaction falls below this (checked every record_every steps)",
-         open_closed(0.0, 1.0)),
+               "the relaxation ends when the norm of the unbalanced forces on free disks over the "
+               "pulling reaction falls below this (checked every record_every steps)",
+               open_closed(0.0, 1.0)),
         number("loading.record_every", &s.loading.record_every, int64_t{100}, "steps",
-         "steps between two samples of the load-displacement curve", between(1, 1e10)),
+               "steps between two samples of the load-displacement curve", between(1, 1e10)),
     };
 }
 
@@ -130,12 +148,15 @@ std::string format_value(const Target& t) {
     return std::visit(
         [](auto* field) -> std::string {
             using T = std::remove_pointer_t<decltype(field)>;
-            if constexpr (std::is_same_v<T, double>) return format_number(*field);
-            else if constexpr (std::is_same_v<T, std::int64_t>) return std::to_string(*field);
+            if constexpr (std::is_same_v<T, double>)
+                return format_number(*field);
+            else if constexpr (std::is_same_v<T, std::int64_t>)
+                return std::to_string(*field);
             else {
                 std::string q = "\"";
                 for (char c : *field) {
-                    if (c == '"' || c == '\\') q += '\\';
+                    if (c == '"' || c == '\\')
+                        q += '\\';
                     q += c;
                 }
                 return q + "\"";

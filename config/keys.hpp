@@ -16,7 +16,7 @@ namespace cdem::config {
 
 struct Range {
     std::optional<double> min, max;
-    bool min_open = false, max_open = false;   // strict bound when true
+    bool min_open = false, max_open = false; // strict bound when true
     [[nodiscard]] bool contains(double v) const;
     // e.g. "0.0 <= value < 1.0"; integer bounds as integers ("2 <= value <= 1000000, integer")
     [[nodiscard]] std::string describe(bool integer = false) const;
@@ -26,13 +26,13 @@ using Value = std::variant<double, std::int64_t, std::string>;
 using Target = std::variant<double*, std::int64_t*, std::string*>;
 
 struct Key {
-    std::string path;      // "solver.local_damping"
+    std::string path; // "solver.local_damping"
     Target target;
     Value default_value;
-    std::string unit;      // "1" for dimensionless
+    std::string unit; // "1" for dimensionless
     std::string doc;
-    Range range;                        // numbers
-    std::vector<std::string> choices;   // strings
+    Range range;                      // numbers
+    std::vector<std::string> choices; // strings
 };
 
 // The keys bound to the fields of `s`.

@@ -16,13 +16,15 @@ namespace {
 std::string where(std::string_view source, const toml::source_region& region) {
     std::ostringstream s;
     s << source;
-    if (region.begin.line) s << ":" << region.begin.line << ":" << region.begin.column;
+    if (region.begin.line)
+        s << ":" << region.begin.line << ":" << region.begin.column;
     return s.str();
 }
 
 std::size_t edit_distance(std::string_view a, std::string_view b) {
     std::vector<std::size_t> row(b.size() + 1);
-    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (std::size_t j = 0; j <= b.size(); ++j)
+        row[j] = j;
     for (std::size_t i = 1; i <= a.size(); ++i) {
         std::size_t diagonal = row[0];
         row[0] = i;
@@ -39,27 +41,44 @@ std::string unknown_key_message(const std::string& path, const std::vector<Key>&
     std::ostringstream s;
     s << "unknown key '" << path << "'";
     const Key* nearest = nullptr;
-    std::size_t best = 4;   // suggest only close spellings
+    std::size_t best = 4; // suggest only close spellings
     for (const auto& k : keys) {
         const std::size_t d = edit_distance(path, k.path);
-        if (d < best) best = d, nearest = &k;
+        if (d < best)
+            best = d, nearest = &k;
     }
-    if (nearest) s << " (did you mean '" << nearest->path << "'?)";
+    if (nearest)
+        s << " (did you mean '" << nearest->path << "'?)";
     s << "; accepted keys:";
-    for (const auto& k : keys) s << " " << k.path;
+    for (const auto& k : keys)
+        s << " " << k.path;
     return s.str();
 }
 
 std::string describe_node(const toml::node& node) {
     std::ostringstream s;
     switch (node.type()) {
-    case toml::node_type::string: s << "string \"" << *node.value<std::string>() << "\""; break;
-    case toml::node_type::integer: s << "integer " << *node.value<std::int64_t>(); break;
-    case toml::node_type::floating_point: s << "float " << format_number(*node.value<double>()); break;
-    case toml::node_type::boolean: s << "boolean " << (*node.value<bool>() ? "true" : "false"); break;
-    case toml::node_type::array: s << "an array"; break;
-    case toml::node_type::table: s << "a table"; break;
-    default: s << "a date or time"; break;
+    case toml::node_type::string:
+        s << "string \"" << *node.value<std::string>() << "\"";
+        break;
+    case toml::node_type::integer:
+        s << "integer " << *node.value<std::int64_t>();
+        break;
+    case toml::node_type::floating_point:
+        s << "float " << format_number(*node.value<double>());
+        break;
+    case toml::node_type::boolean:
+        s << "boolean " << (*node.value<bool>() ? "true" : "false");
+        break;
+    case toml::node_type::array:
+        s << "an array";
+        break;
+    case toml::node_type::table:
+        s << "a table";
+        break;
+    default:
+        s << "a date or time";
+        break;
     }
     return s.str();
 }
@@ -74,11 +93,13 @@ void assign(const Key& key, const toml::node& node, const std::string& at) {
             using T = std::remove_pointer_t<decltype(field)>;
             if constexpr (std::is_same_v<T, std::string>) {
                 const auto v = node.value_exact<std::string>();
-                if (!v) fail("expects a string, got " + describe_node(node));
+                if (!v)
+                    fail("expects a string, got " + describe_node(node));
                 if (!key.choices.empty() &&
                     std::find(key.choices.begin(), key.choices.end(), *v) == key.choices.end()) {
                     std::string accepted;
-                    for (const auto& c : key.choices) accepted += (accepted.empty() ? "\"" : ", \"") + c + "\"";
+                    for (const auto& c : key.choices)
+                        accepted += (accepted.empty() ? "\"" : ", \"") + c + "\"";
                     fail("= \"" + *v + "\" is not accepted; accepted: " + accepted);
                 }
                 *field = *v;
@@ -86,8 +107,10 @@ void assign(const Key& key, const toml::node& node, const std::string& at) {
                 double number = 0.0;
                 if (const auto i = node.value_exact<std::int64_t>()) {
                     number = static_cast<double>(*i);
-                    if constexpr (std::is_same_v<T, std::int64_t>) *field = *i;
-                    else *field = number;
+                    if constexpr (std::is_same_v<T, std::int64_t>)
+                        *field = *i;
+                    else
+                        *field = number;
                 } else if (const auto f = node.value_exact<double>()) {
                     if constexpr (std::is_same_v<T, std::int64_t>)
                         fail("expects an integer, got " + describe_node(node));
@@ -114,10 +137,12 @@ void assign(const Key& key, const toml::node& node, const std::string& at) {
 void apply_table(const toml::table& table, const std::string& prefix, std::string_view source,
                  const std::vector<Key>& keys) {
     for (const auto& [name, node] : table) {
-        const std::string path = prefix.empty() ? std::string(name.str()) : prefix + "." + std::string(name.str());
+        const std::string path =
+            prefix.empty() ? std::string(name.str()) : prefix + "." + std::string(name.str());
         const std::string at = where(source, node.source());
         const std::string key_at = where(source, name.source());
-        const auto key = std::find_if(keys.begin(), keys.end(), [&](const Key& k) { return k.path == path; });
+        const auto key =
+            std::find_if(keys.begin(), keys.end(), [&](const Key& k) { return k.path == path; });
         if (key != keys.end()) {
             assign(*key, node, at);
             continue;
@@ -140,8 +165,8 @@ toml::table parse(std::string_view text, std::string_view source) {
     try {
         return toml::parse(text, source);
     } catch (const toml::parse_error& e) {
-        throw ConfigError(where(source, e.source()) + ": TOML syntax error: " +
-                          std::string(e.description()));
+        throw ConfigError(where(source, e.source()) +
+                          ": TOML syntax error: " + std::string(e.description()));
     }
 }
 
@@ -152,8 +177,10 @@ void apply_override(const std::string& assignment, const std::vector<Key>& keys)
         throw ConfigError(source + ": expected key=value, e.g. --set solver.local_damping=0.5");
     const std::string path = assignment.substr(0, eq);
     const std::string value = assignment.substr(eq + 1);
-    const auto key = std::find_if(keys.begin(), keys.end(), [&](const Key& k) { return k.path == path; });
-    if (key == keys.end()) throw ConfigError(source + ": " + unknown_key_message(path, keys));
+    const auto key =
+        std::find_if(keys.begin(), keys.end(), [&](const Key& k) { return k.path == path; });
+    if (key == keys.end())
+        throw ConfigError(source + ": " + unknown_key_message(path, keys));
     // The value is read as a TOML value; a bare word is taken as a string, so that
     // --set specimen.kind=triangular_lattice needs no quotes.
     toml::table parsed;
@@ -172,13 +199,16 @@ RunSettings load_text(std::string_view text, std::string_view source,
     RunSettings s = defaults();
     const auto keys = declare_keys(s);
     apply_table(parse(text, source), "", source, keys);
-    for (const auto& o : overrides) apply_override(o, keys);
+    for (const auto& o : overrides)
+        apply_override(o, keys);
     return s;
 }
 
-RunSettings load_file(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
+RunSettings load_file(const std::filesystem::path& file,
+                      const std::vector<std::string>& overrides) {
     std::ifstream in(file, std::ios::binary);
-    if (!in) throw ConfigError(file.string() + ": cannot open the config file");
+    if (!in)
+        throw ConfigError(file.string() + ": cannot open the config file");
     std::ostringstream text;
     text << in.rdbuf();
     return load_text(text.str(), file.string(), overrides);

@@ -13,30 +13,32 @@ namespace cdem {
 // rotation increment wrapped the same way.
 inline double wrap_angle(double a) {
     constexpr double two_pi = 2.0 * std::numbers::pi;
-    if (a > std::numbers::pi) a -= two_pi;
-    else if (a <= -std::numbers::pi) a += two_pi;
+    if (a > std::numbers::pi)
+        a -= two_pi;
+    else if (a <= -std::numbers::pi)
+        a += two_pi;
     return a;
 }
 
 struct BeamRest {
-    double length;         // L0
-    double dir_x, dir_y;   // unit vector of the chord at creation (α0)
-    double phi_i, phi_j;   // φ_i0, φ_j0
+    double length;       // L0
+    double dir_x, dir_y; // unit vector of the chord at creation (α0)
+    double phi_i, phi_j; // φ_i0, φ_j0
 };
 
 struct BeamSection {
-    double modulus;        // E_μ
-    double area;           // S
-    double second_moment;  // I
+    double modulus;       // E_μ
+    double area;          // S
+    double second_moment; // I
 };
 
 struct BeamResponse {
-    double fx, fy;                 // force on disk i; the force on j is its opposite
-    double torque_i, torque_j;     // torques on the disks
-    double energy;                 // strain energy U
-    double axial;                  // N, tension positive
-    double shear;                  // V = 6 E I (θ_i + θ_j) / L0²
-    double theta_i, theta_j;       // end rotations relative to the chord
+    double fx, fy;             // force on disk i; the force on j is its opposite
+    double torque_i, torque_j; // torques on the disks
+    double energy;             // strain energy U
+    double axial;              // N, tension positive
+    double shear;              // V = 6 E I (θ_i + θ_j) / L0²
+    double theta_i, theta_j;   // end rotations relative to the chord
 };
 
 // dx, dy: x_j − x_i; phi_i, phi_j: current disk rotations.
@@ -53,27 +55,27 @@ inline BeamResponse beam_response(double dx, double dy, double phi_i, double phi
                                   const BeamRest& rest, const BeamSection& s) {
     const double length = std::sqrt(dx * dx + dy * dy);
     const double inv_length = 1.0 / length;
-    const double tx = dx * inv_length, ty = dy * inv_length;  // t̂
-    const double nx = -ty, ny = tx;                            // n̂ = t̂ rotated by +90°
+    const double tx = dx * inv_length, ty = dy * inv_length; // t̂
+    const double nx = -ty, ny = tx;                          // n̂ = t̂ rotated by +90°
 
     const double cross = rest.dir_x * ty - rest.dir_y * tx;
     const double dot = rest.dir_x * tx + rest.dir_y * ty;
-    const double chord_rotation = std::atan2(cross, dot);     // Δα ∈ (−π, π]
+    const double chord_rotation = std::atan2(cross, dot); // Δα ∈ (−π, π]
 
     const double theta_i = wrap_angle(wrap_angle(phi_i - rest.phi_i) - chord_rotation);
     const double theta_j = wrap_angle(wrap_angle(phi_j - rest.phi_j) - chord_rotation);
 
     const double inv_l0 = 1.0 / rest.length;
-    const double stretch = length - rest.length;               // ΔL
-    const double axial_stiffness = s.modulus * s.area * inv_l0;          // E S / L0
-    const double bending_stiffness = 2.0 * s.modulus * s.second_moment * inv_l0;  // 2 E I / L0
+    const double stretch = length - rest.length;                                 // ΔL
+    const double axial_stiffness = s.modulus * s.area * inv_l0;                  // E S / L0
+    const double bending_stiffness = 2.0 * s.modulus * s.second_moment * inv_l0; // 2 E I / L0
 
     BeamResponse r;
     r.axial = axial_stiffness * stretch;
-    r.shear = 3.0 * bending_stiffness * (theta_i + theta_j) * inv_l0;  // 6 E I (θi+θj)/L0²
+    r.shear = 3.0 * bending_stiffness * (theta_i + theta_j) * inv_l0; // 6 E I (θi+θj)/L0²
     r.theta_i = theta_i;
     r.theta_j = theta_j;
-    const double transverse = r.shear * rest.length * inv_length;       // V L0 / L
+    const double transverse = r.shear * rest.length * inv_length; // V L0 / L
     r.fx = r.axial * tx - transverse * nx;
     r.fy = r.axial * ty - transverse * ny;
     r.torque_i = -bending_stiffness * (2.0 * theta_i + theta_j);

@@ -24,7 +24,8 @@ std::vector<Pair> close_pairs_brute_force(const Particles& p, double max_gap) {
 
 std::vector<Pair> close_pairs(const Particles& p, double max_gap) {
     const std::size_t n = p.size();
-    if (n < 2) return {};
+    if (n < 2)
+        return {};
     double xmin = p.x[0], xmax = p.x[0], ymin = p.y[0], ymax = p.y[0], rmax = 0.0;
     for (std::size_t k = 0; k < n; ++k) {
         xmin = std::min(xmin, p.x[k]);
@@ -37,8 +38,10 @@ std::vector<Pair> close_pairs(const Particles& p, double max_gap) {
     const auto nx = static_cast<std::int64_t>((xmax - xmin) / cell) + 1;
     const auto ny = static_cast<std::int64_t>((ymax - ymin) / cell) + 1;
     auto cell_of = [&](std::size_t k) {
-        const auto cx = std::min<std::int64_t>(static_cast<std::int64_t>((p.x[k] - xmin) / cell), nx - 1);
-        const auto cy = std::min<std::int64_t>(static_cast<std::int64_t>((p.y[k] - ymin) / cell), ny - 1);
+        const auto cx =
+            std::min<std::int64_t>(static_cast<std::int64_t>((p.x[k] - xmin) / cell), nx - 1);
+        const auto cy =
+            std::min<std::int64_t>(static_cast<std::int64_t>((p.y[k] - ymin) / cell), ny - 1);
         return std::pair{cx, cy};
     };
     // Counting sort of particle ids by cell: `start` indexes `sorted`, ids ascending within a cell.
@@ -47,7 +50,8 @@ std::vector<Pair> close_pairs(const Particles& p, double max_gap) {
         const auto [cx, cy] = cell_of(k);
         ++start[static_cast<std::size_t>(cy * nx + cx + 1)];
     }
-    for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+    for (std::size_t c = 1; c < start.size(); ++c)
+        start[c] += start[c - 1];
     std::vector<std::int32_t> sorted(n);
     std::vector<std::int64_t> fill(start.begin(), start.end() - 1);
     for (std::size_t k = 0; k < n; ++k) {
@@ -58,13 +62,16 @@ std::vector<Pair> close_pairs(const Particles& p, double max_gap) {
     std::vector<Pair> pairs;
     for (std::size_t a = 0; a < n; ++a) {
         const auto [cx, cy] = cell_of(a);
-        for (std::int64_t gy = std::max<std::int64_t>(cy - 1, 0); gy <= std::min(cy + 1, ny - 1); ++gy)
-            for (std::int64_t gx = std::max<std::int64_t>(cx - 1, 0); gx <= std::min(cx + 1, nx - 1); ++gx) {
+        for (std::int64_t gy = std::max<std::int64_t>(cy - 1, 0); gy <= std::min(cy + 1, ny - 1);
+             ++gy)
+            for (std::int64_t gx = std::max<std::int64_t>(cx - 1, 0);
+                 gx <= std::min(cx + 1, nx - 1); ++gx) {
                 const auto c = static_cast<std::size_t>(gy * nx + gx);
                 for (auto s = start[c]; s < start[c + 1]; ++s) {
                     const auto b = static_cast<std::size_t>(sorted[static_cast<std::size_t>(s)]);
                     if (b > a && within_gap(p, a, b, max_gap))
-                        pairs.emplace_back(static_cast<std::int32_t>(a), static_cast<std::int32_t>(b));
+                        pairs.emplace_back(static_cast<std::int32_t>(a),
+                                           static_cast<std::int32_t>(b));
                 }
             }
     }
@@ -94,7 +101,8 @@ void add_beams(const Particles& p, const std::vector<Pair>& pairs, const BeamMat
 
 double mean_radius(const Particles& p) {
     double s = 0.0;
-    for (double r : p.radius) s += r;
+    for (double r : p.radius)
+        s += r;
     return p.size() ? s / static_cast<double>(p.size()) : 0.0;
 }
 

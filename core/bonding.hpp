@@ -20,8 +20,8 @@ std::vector<Pair> close_pairs(const Particles& p, double max_gap);
 std::vector<Pair> close_pairs_brute_force(const Particles& p, double max_gap);
 
 struct BeamMaterial {
-    double modulus;        // E_μ
-    double radius_ratio;   // r̃_μ
+    double modulus;      // E_μ
+    double radius_ratio; // r̃_μ
 };
 
 // Appends one intact beam per pair: L0 the current centre distance, α0 the current chord

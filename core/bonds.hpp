@@ -12,15 +12,15 @@ namespace cdem {
 enum class BondState : std::uint8_t { intact = 0, broken = 1 };
 
 struct Bonds {
-    std::vector<std::int32_t> i, j;          // endpoints, i < j
+    std::vector<std::int32_t> i, j; // endpoints, i < j
     // rest state at creation (MODEL.md §3)
-    std::vector<double> length0;             // L0 [m]: centre distance at creation
-    std::vector<double> dir0_x, dir0_y;      // chord angle α0, stored as its unit vector
-    std::vector<double> phi_i0, phi_j0;      // disk rotations at creation [rad]
+    std::vector<double> length0;        // L0 [m]: centre distance at creation
+    std::vector<double> dir0_x, dir0_y; // chord angle α0, stored as its unit vector
+    std::vector<double> phi_i0, phi_j0; // disk rotations at creation [rad]
     // section and material
-    std::vector<double> area;                // S = π r_μ² [m²]
-    std::vector<double> second_moment;       // I = π r_μ⁴/4 [m⁴]
-    std::vector<double> modulus;             // E_μ [Pa]
+    std::vector<double> area;          // S = π r_μ² [m²]
+    std::vector<double> second_moment; // I = π r_μ⁴/4 [m⁴]
+    std::vector<double> modulus;       // E_μ [Pa]
     std::vector<BondState> state;
 
     [[nodiscard]] std::size_t size() const { return i.size(); }

@@ -6,13 +6,16 @@
 namespace cdem {
 
 double motion_fraction(const BoundaryMotion& m, double t) {
-    if (m.duration <= 0.0 || t >= m.duration) return 1.0;
-    if (t <= 0.0) return 0.0;
+    if (m.duration <= 0.0 || t >= m.duration)
+        return 1.0;
+    if (t <= 0.0)
+        return 0.0;
     // Trapezoidal velocity with ramps of length r·T: peak velocity v satisfies v (T − r T) = 1.
     const double T = m.duration;
     const double tr = std::clamp(m.ramp_fraction, 0.0, 0.5) * T;
     const double v = 1.0 / (T - tr);
-    if (tr > 0.0 && t < tr) return 0.5 * v * t * t / tr;
+    if (tr > 0.0 && t < tr)
+        return 0.5 * v * t * t / tr;
     if (tr > 0.0 && t > T - tr) {
         const double s = T - t;
         return 1.0 - 0.5 * v * s * s / tr;
@@ -39,18 +42,28 @@ std::vector<std::int32_t> select_near_edge(const Particles& p, Edge edge, double
         const double r = p.radius[k];
         double gap = 0.0;
         switch (edge) {
-        case Edge::left: gap = (p.x[k] - r) - b.xmin; break;
-        case Edge::right: gap = b.xmax - (p.x[k] + r); break;
-        case Edge::bottom: gap = (p.y[k] - r) - b.ymin; break;
-        case Edge::top: gap = b.ymax - (p.y[k] + r); break;
+        case Edge::left:
+            gap = (p.x[k] - r) - b.xmin;
+            break;
+        case Edge::right:
+            gap = b.xmax - (p.x[k] + r);
+            break;
+        case Edge::bottom:
+            gap = (p.y[k] - r) - b.ymin;
+            break;
+        case Edge::top:
+            gap = b.ymax - (p.y[k] + r);
+            break;
         }
-        if (gap <= depth) members.push_back(static_cast<std::int32_t>(k));
+        if (gap <= depth)
+            members.push_back(static_cast<std::int32_t>(k));
     }
     return members;
 }
 
 void hold(const BoundarySet& set, Particles& p) {
-    for (auto k : set.members) p.held[k] |= set.held;
+    for (auto k : set.members)
+        p.held[k] |= set.held;
 }
 
 Vec2 mean_displacement(const Particles& p, const std::vector<std::int32_t>& members) {

@@ -25,7 +25,7 @@ double motion_fraction(const BoundaryMotion& m, double t);
 struct BoundarySet {
     std::string name;
     std::vector<std::int32_t> members;
-    std::uint8_t held = 0;   // dof:: bits held on every member; 0: an observation-only set
+    std::uint8_t held = 0; // dof:: bits held on every member; 0: an observation-only set
     BoundaryMotion motion;
     // observables, updated every step by measure_reactions()
     double reaction_x = 0.0, reaction_y = 0.0, reaction_torque = 0.0;
@@ -34,7 +34,7 @@ struct BoundarySet {
 enum class Edge { left, right, bottom, top };
 
 struct Bounds {
-    double xmin, xmax, ymin, ymax;   // of the disks' rims
+    double xmin, xmax, ymin, ymax; // of the disks' rims
 };
 Bounds specimen_bounds(const Particles& p);
 

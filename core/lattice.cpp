@@ -17,8 +17,8 @@ Particles triangular_lattice(const LatticeSpec& spec) {
         const std::int64_t n = odd ? spec.columns - 1 : spec.columns;
         const double x_first = odd ? 2.0 * R : R;
         for (std::int64_t c = 0; c < n; ++c)
-            p.add(x_first + 2.0 * R * static_cast<double>(c), R + row_pitch * static_cast<double>(r),
-                  R, spec.density, spec.thickness);
+            p.add(x_first + 2.0 * R * static_cast<double>(c),
+                  R + row_pitch * static_cast<double>(r), R, spec.density, spec.thickness);
     }
     return p;
 }

@@ -9,7 +9,7 @@
 namespace cdem {
 
 struct LatticeSpec {
-    std::int64_t columns;   // disks in an even row; odd rows, shifted by one radius, hold one fewer
+    std::int64_t columns; // disks in an even row; odd rows, shifted by one radius, hold one fewer
     std::int64_t rows;
     double radius;
     double density;

@@ -1,4 +1,5 @@
-// A model: the stores, the boundary sets and loads, and the clock. Nothing else lives between steps.
+// A model: the stores, the boundary sets and loads, and the clock. Nothing else lives between
+// steps.
 #pragma once
 
 #include "bonds.hpp"

@@ -23,16 +23,16 @@ inline constexpr std::uint8_t all = x | y | rotation;
 
 struct Particles {
     // state
-    std::vector<double> x, y, phi;        // centre [m], rotation [rad] (unwrapped)
-    std::vector<double> vx, vy, omega;    // velocity [m/s], spin [rad/s]
-    std::vector<double> fx, fy, torque;   // total force [N] and torque [N m] of the current step
-    std::vector<double> x0, y0, phi0;     // reference configuration, for displacements
+    std::vector<double> x, y, phi;      // centre [m], rotation [rad] (unwrapped)
+    std::vector<double> vx, vy, omega;  // velocity [m/s], spin [rad/s]
+    std::vector<double> fx, fy, torque; // total force [N] and torque [N m] of the current step
+    std::vector<double> x0, y0, phi0;   // reference configuration, for displacements
     // properties
-    std::vector<double> radius;           // [m]
-    std::vector<double> mass;             // m = ρ π R² e [kg]
-    std::vector<double> inertia;          // J = ½ m R² [kg m²]
+    std::vector<double> radius;  // [m]
+    std::vector<double> mass;    // m = ρ π R² e [kg]
+    std::vector<double> inertia; // J = ½ m R² [kg m²]
     std::vector<Phase> phase;
-    std::vector<std::uint8_t> held;       // dof:: bits with prescribed velocity
+    std::vector<std::uint8_t> held; // dof:: bits with prescribed velocity
 
     [[nodiscard]] std::size_t size() const { return x.size(); }
 
@@ -40,9 +40,12 @@ struct Particles {
     std::int32_t add(double cx, double cy, double r, double density, double thickness,
                      Phase p = Phase::matrix) {
         const double m = density * std::numbers::pi * r * r * thickness;
-        for (auto* v : {&x, &x0}) v->push_back(cx);
-        for (auto* v : {&y, &y0}) v->push_back(cy);
-        for (auto* v : {&phi, &phi0, &vx, &vy, &omega, &fx, &fy, &torque}) v->push_back(0.0);
+        for (auto* v : {&x, &x0})
+            v->push_back(cx);
+        for (auto* v : {&y, &y0})
+            v->push_back(cy);
+        for (auto* v : {&phi, &phi0, &vx, &vy, &omega, &fx, &fy, &torque})
+            v->push_back(0.0);
         radius.push_back(r);
         mass.push_back(m);
         inertia.push_back(0.5 * m * r * r);

@@ -11,25 +11,48 @@ namespace cdem {
 void prescribe_boundary_velocities(std::vector<BoundarySet>& sets, Particles& p, double time,
                                    double dt) {
     for (const auto& set : sets) {
-        if (!set.held) continue;
-        const double du = motion_fraction(set.motion, time + dt) - motion_fraction(set.motion, time);
+        if (!set.held)
+            continue;
+        const double du =
+            motion_fraction(set.motion, time + dt) - motion_fraction(set.motion, time);
         const double vx = set.motion.ux * du / dt, vy = set.motion.uy * du / dt;
         for (auto k : set.members) {
-            if (set.held & dof::x) p.vx[k] = vx;
-            if (set.held & dof::y) p.vy[k] = vy;
-            if (set.held & dof::rotation) p.omega[k] = 0.0;
+            if (set.held & dof::x)
+                p.vx[k] = vx;
+            if (set.held & dof::y)
+                p.vy[k] = vy;
+            if (set.held & dof::rotation)
+                p.omega[k] = 0.0;
         }
     }
 }
+
+namespace {
+// Half kick of disk k's free DOFs: v += ½Δt F/m, ω += ½Δt M/J.
+inline void half_kick(Particles& p, std::size_t k, double half_dt) {
+    const std::uint8_t held = p.held[k];
+    if (!(held & dof::x))
+        p.vx[k] += half_dt * p.fx[k] / p.mass[k];
+    if (!(held & dof::y))
+        p.vy[k] += half_dt * p.fy[k] / p.mass[k];
+    if (!(held & dof::rotation))
+        p.omega[k] += half_dt * p.torque[k] / p.inertia[k];
+}
+
+// The beam of bond k at the current positions and rotations.
+inline BeamResponse bond_response(const Bonds& b, const Particles& p, std::size_t k) {
+    const std::int32_t i = b.i[k], j = b.j[k];
+    const BeamRest rest{b.length0[k], b.dir0_x[k], b.dir0_y[k], b.phi_i0[k], b.phi_j0[k]};
+    const BeamSection section{b.modulus[k], b.area[k], b.second_moment[k]};
+    return beam_response(p.x[j] - p.x[i], p.y[j] - p.y[i], p.phi[i], p.phi[j], rest, section);
+}
+} // namespace
 
 void kick_and_drift(Particles& p, double dt) {
     const double h = 0.5 * dt;
     const std::size_t n = p.size();
     for (std::size_t k = 0; k < n; ++k) {
-        const std::uint8_t held = p.held[k];
-        if (!(held & dof::x)) p.vx[k] += h * p.fx[k] / p.mass[k];
-        if (!(held & dof::y)) p.vy[k] += h * p.fy[k] / p.mass[k];
-        if (!(held & dof::rotation)) p.omega[k] += h * p.torque[k] / p.inertia[k];
+        half_kick(p, k, h);
         p.x[k] += dt * p.vx[k];
         p.y[k] += dt * p.vy[k];
         p.phi[k] += dt * p.omega[k];
@@ -45,12 +68,10 @@ void clear_forces(Particles& p) {
 void accumulate_beam_forces(const Bonds& b, Particles& p) {
     const std::size_t n = b.size();
     for (std::size_t k = 0; k < n; ++k) {
-        if (b.state[k] != BondState::intact) continue;
+        if (b.state[k] != BondState::intact)
+            continue;
         const std::int32_t i = b.i[k], j = b.j[k];
-        const BeamRest rest{b.length0[k], b.dir0_x[k], b.dir0_y[k], b.phi_i0[k], b.phi_j0[k]};
-        const BeamSection section{b.modulus[k], b.area[k], b.second_moment[k]};
-        const BeamResponse r =
-            beam_response(p.x[j] - p.x[i], p.y[j] - p.y[i], p.phi[i], p.phi[j], rest, section);
+        const BeamResponse r = bond_response(b, p, k);
         p.fx[i] += r.fx;
         p.fy[i] += r.fy;
         p.fx[j] -= r.fx;
@@ -86,20 +107,24 @@ namespace {
 // Cundall's local damping: a force opposed to the velocity with magnitude α |F|. It removes
 // energy in proportion to the unbalanced force, so a body in steady motion is not slowed.
 inline double local_damping_force(double force, double velocity, double alpha) {
-    if (velocity == 0.0) return 0.0;
+    if (velocity == 0.0)
+        return 0.0;
     return -alpha * std::abs(force) * (velocity > 0.0 ? 1.0 : -1.0);
 }
 } // namespace
 
 void apply_damping(Particles& p, const Damping& d) {
-    if (d.local == 0.0 && d.viscous == 0.0) return;
+    if (d.local == 0.0 && d.viscous == 0.0)
+        return;
     const std::size_t n = p.size();
     for (std::size_t k = 0; k < n; ++k) {
         const std::uint8_t held = p.held[k];
         if (!(held & dof::x))
-            p.fx[k] += local_damping_force(p.fx[k], p.vx[k], d.local) - d.viscous * p.mass[k] * p.vx[k];
+            p.fx[k] +=
+                local_damping_force(p.fx[k], p.vx[k], d.local) - d.viscous * p.mass[k] * p.vx[k];
         if (!(held & dof::y))
-            p.fy[k] += local_damping_force(p.fy[k], p.vy[k], d.local) - d.viscous * p.mass[k] * p.vy[k];
+            p.fy[k] +=
+                local_damping_force(p.fy[k], p.vy[k], d.local) - d.viscous * p.mass[k] * p.vy[k];
         if (!(held & dof::rotation))
             p.torque[k] += local_damping_force(p.torque[k], p.omega[k], d.local) -
                            d.viscous * p.inertia[k] * p.omega[k];
@@ -109,12 +134,8 @@ void apply_damping(Particles& p, const Damping& d) {
 void kick(Particles& p, double dt) {
     const double h = 0.5 * dt;
     const std::size_t n = p.size();
-    for (std::size_t k = 0; k < n; ++k) {
-        const std::uint8_t held = p.held[k];
-        if (!(held & dof::x)) p.vx[k] += h * p.fx[k] / p.mass[k];
-        if (!(held & dof::y)) p.vy[k] += h * p.fy[k] / p.mass[k];
-        if (!(held & dof::rotation)) p.omega[k] += h * p.torque[k] / p.inertia[k];
-    }
+    for (std::size_t k = 0; k < n; ++k)
+        half_kick(p, k, h);
 }
 
 void compute_initial_forces(Model& m) {
@@ -127,7 +148,8 @@ void compute_initial_forces(Model& m) {
 double stable_time_step(const Particles& p, const Bonds& b, double safety) {
     double bound = std::numeric_limits<double>::infinity();
     for (std::size_t k = 0; k < b.size(); ++k) {
-        if (b.state[k] != BondState::intact) continue;
+        if (b.state[k] != BondState::intact)
+            continue;
         const std::int32_t i = b.i[k], j = b.j[k];
         const double k_axial = b.modulus[k] * b.area[k] / b.length0[k];
         const double k_rotation = 4.0 * b.modulus[k] * b.second_moment[k] / b.length0[k];
@@ -149,12 +171,8 @@ double kinetic_energy(const Particles& p) {
 double beam_strain_energy(const Bonds& b, const Particles& p) {
     double e = 0.0;
     for (std::size_t k = 0; k < b.size(); ++k) {
-        if (b.state[k] != BondState::intact) continue;
-        const std::int32_t i = b.i[k], j = b.j[k];
-        const BeamRest rest{b.length0[k], b.dir0_x[k], b.dir0_y[k], b.phi_i0[k], b.phi_j0[k]};
-        const BeamSection section{b.modulus[k], b.area[k], b.second_moment[k]};
-        e += beam_response(p.x[j] - p.x[i], p.y[j] - p.y[i], p.phi[i], p.phi[j], rest, section)
-                 .energy;
+        if (b.state[k] == BondState::intact)
+            e += bond_response(b, p, k).energy;
     }
     return e;
 }

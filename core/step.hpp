@@ -2,7 +2,8 @@
 // function over the stores, so a test can call any of them alone.
 //
 // Velocity Verlet, for translation and rotation alike:
-//   v(t+½) = v(t) + ½ Δt a(t);  x(t+1) = x(t) + Δt v(t+½);  forces at x(t+1);  v(t+1) = v(t+½) + ½ Δt a(t+1)
+//   v(t+½) = v(t) + ½ Δt a(t);  x(t+1) = x(t) + Δt v(t+½);  forces at x(t+1);  v(t+1) = v(t+½) + ½
+//   Δt a(t+1)
 // Damping acts on the force at x(t+1) with the mid-step velocity v(t+½), the only velocity known
 // then; without damping the scheme is the symplectic velocity Verlet.
 #pragma once

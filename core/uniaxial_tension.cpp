@@ -14,7 +14,8 @@ enum SetId : std::size_t { left = 0, right = 1, bottom = 2, top = 3 };
 
 double set_strain(const Particles& p, const BoundarySet& a, const BoundarySet& b, bool along_x) {
     const Vec2 ua = mean_displacement(p, a.members), ub = mean_displacement(p, b.members);
-    const Vec2 ca = mean_reference_position(p, a.members), cb = mean_reference_position(p, b.members);
+    const Vec2 ca = mean_reference_position(p, a.members),
+               cb = mean_reference_position(p, b.members);
     return along_x ? (ub.x - ua.x) / (cb.x - ca.x) : (ub.y - ua.y) / (cb.y - ca.y);
 }
 } // namespace
@@ -23,8 +24,10 @@ double unbalanced_force_ratio(const Model& m, const BoundarySet& set) {
     const Particles& p = m.particles;
     double sum = 0.0;
     for (std::size_t k = 0; k < p.size(); ++k) {
-        if (!(p.held[k] & dof::x)) sum += p.fx[k] * p.fx[k];
-        if (!(p.held[k] & dof::y)) sum += p.fy[k] * p.fy[k];
+        if (!(p.held[k] & dof::x))
+            sum += p.fx[k] * p.fx[k];
+        if (!(p.held[k] & dof::y))
+            sum += p.fy[k] * p.fy[k];
     }
     const double load = std::hypot(set.reaction_x, set.reaction_y);
     return load > 0.0 ? std::sqrt(sum) / load : std::sqrt(sum);
@@ -52,7 +55,8 @@ Model build_tension_model(const RunSettings& s) {
         {"bottom", select_near_edge(m.particles, Edge::bottom, depth), 0, {}},
         {"top", select_near_edge(m.particles, Edge::top, depth), 0, {}},
     };
-    for (const auto& set : m.boundaries) hold(set, m.particles);
+    for (const auto& set : m.boundaries)
+        hold(set, m.particles);
     // The lowest disk of the left set is also held in y: it removes the rigid vertical motion
     // without constraining the lateral contraction that ν_M is read from.
     const auto& left_set = m.boundaries[left].members;
@@ -101,23 +105,29 @@ TensionResult run_uniaxial_tension(const RunSettings& s, const Progress& progres
             const auto& sets = m.boundaries;
             const double r = std::abs(sets[right].reaction_x);
             if (r > 0.0)
-                out.reaction_mismatch = std::max(
-                    out.reaction_mismatch, std::abs(sets[left].reaction_x + sets[right].reaction_x) / r);
+                out.reaction_mismatch =
+                    std::max(out.reaction_mismatch,
+                             std::abs(sets[left].reaction_x + sets[right].reaction_x) / r);
         }
         if (m.step % s.loading.record_every == 0 || m.step == total) {
             sample();
-            if (progress) progress(m.step, total);
-            out.relaxed = m.step >= s.loading.steps &&
-                          unbalanced_force_ratio(m, m.boundaries[right]) < s.loading.relax_tolerance;
+            if (progress)
+                progress(m.step, total);
+            out.relaxed =
+                m.step >= s.loading.steps &&
+                unbalanced_force_ratio(m, m.boundaries[right]) < s.loading.relax_tolerance;
         }
     }
-    if (out.relaxed && progress) progress(total, total);
-    if (out.curve.back().step != m.step) sample();
+    if (out.relaxed && progress)
+        progress(total, total);
+    if (out.curve.back().step != m.step)
+        sample();
     out.unbalanced_force_ratio = unbalanced_force_ratio(m, m.boundaries[right]);
     const CurveSample& last = out.curve.back();
     out.youngs_modulus = last.stress / last.strain;
     out.poisson_ratio = -last.lateral_strain / last.strain;
-    out.kinetic_to_strain = last.strain_energy > 0.0 ? last.kinetic_energy / last.strain_energy : 0.0;
+    out.kinetic_to_strain =
+        last.strain_energy > 0.0 ? last.kinetic_energy / last.strain_energy : 0.0;
     out.final_state = std::move(m);
     return out;
 }

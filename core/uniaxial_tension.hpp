@@ -16,19 +16,19 @@ namespace cdem {
 struct CurveSample {
     std::int64_t step;
     double time;
-    double strain;            // ε_xx from the mean displacements of the left and right sets
-    double stress;            // σ_xx = right reaction / (H e)
-    double reaction_left;     // x reaction on the left set [N]
-    double reaction_right;    // x reaction on the right set [N]
-    double lateral_strain;    // ε_yy from the top and bottom sets
-    double kinetic_energy;    // [J]
-    double strain_energy;     // [J]
+    double strain;         // ε_xx from the mean displacements of the left and right sets
+    double stress;         // σ_xx = right reaction / (H e)
+    double reaction_left;  // x reaction on the left set [N]
+    double reaction_right; // x reaction on the right set [N]
+    double lateral_strain; // ε_yy from the top and bottom sets
+    double kinetic_energy; // [J]
+    double strain_energy;  // [J]
 };
 
 struct TensionResult {
     std::vector<CurveSample> curve;
-    double youngs_modulus;       // E_M = σ_xx/ε_xx at the end of the relaxation [Pa]
-    double poisson_ratio;        // ν_M = −ε_yy/ε_xx
+    double youngs_modulus; // E_M = σ_xx/ε_xx at the end of the relaxation [Pa]
+    double poisson_ratio;  // ν_M = −ε_yy/ε_xx
     // Quasi-static checks (MODEL.md §4): largest |R_left + R_right| / |R_right| over the second
     // half of the loading, and kinetic over strain energy at the end.
     double reaction_mismatch;
@@ -38,7 +38,7 @@ struct TensionResult {
     double unbalanced_force_ratio;
     bool relaxed;
     double time_step;
-    double width, height;        // of the specimen's bounding box [m]
+    double width, height; // of the specimen's bounding box [m]
     std::int64_t disks, bonds;
     Model final_state;
 };

@@ -13,8 +13,8 @@ VerificationResult judged(std::string name, std::string quantity, double measure
                           double tolerance) {
     const double error = reference != 0.0 ? std::abs(measured - reference) / std::abs(reference)
                                           : std::abs(measured);
-    return {std::move(name), std::move(quantity), measured, reference, tolerance,
-            std::isfinite(measured) && error <= tolerance};
+    return {std::move(name), std::move(quantity), measured,
+            reference,       tolerance,           std::isfinite(measured) && error <= tolerance};
 }
 
 // Alumina-like disks of 1 mm; the values only set the time scale, the checks are dimensionless.
@@ -26,7 +26,8 @@ Model chain(int disks, double radius_ratio) {
     for (int k = 0; k < disks; ++k)
         m.particles.add(2.0 * radius * k, 0.0, radius, density, thickness);
     std::vector<Pair> pairs;
-    for (int k = 0; k + 1 < disks; ++k) pairs.emplace_back(k, k + 1);
+    for (int k = 0; k + 1 < disks; ++k)
+        pairs.emplace_back(k, k + 1);
     add_beams(m.particles, pairs, {modulus, radius_ratio}, m.bonds);
     return m;
 }
@@ -52,9 +53,11 @@ VerificationResult verify_cantilever() {
     double previous = 0.0;
     constexpr int window = 2000, max_windows = 500;
     for (int w = 0; w < max_windows; ++w) {
-        for (int s = 0; s < window; ++s) step(m);
+        for (int s = 0; s < window; ++s)
+            step(m);
         const double tip = m.particles.y[disks - 1] - m.particles.y0[disks - 1];
-        if (std::abs(tip - previous) < 1e-9 * reference) break;
+        if (std::abs(tip - previous) < 1e-9 * reference)
+            break;
         previous = tip;
     }
     const double tip = m.particles.y[disks - 1] - m.particles.y0[disks - 1];
@@ -86,8 +89,10 @@ VerificationResult verify_two_disk_energy() {
     for (int s = 0; s < steps; ++s) {
         step(m);
         const double e = kinetic_energy(m.particles) + beam_strain_energy(m.bonds, m.particles);
-        if (s < quarter) first += hann(s) * e, weights += hann(s);
-        if (s >= steps - quarter) last += hann(s - (steps - quarter)) * e;
+        if (s < quarter)
+            first += hann(s) * e, weights += hann(s);
+        if (s >= steps - quarter)
+            last += hann(s - (steps - quarter)) * e;
     }
     const double drift = std::abs(last - first) / weights / e0;
     return judged("two_disk_energy", "relative energy drift [-]", drift, 0.0, 1e-6);

@@ -10,10 +10,10 @@ namespace cdem {
 
 struct VerificationResult {
     std::string name;
-    std::string quantity;   // what `measured` is, with its unit
+    std::string quantity; // what `measured` is, with its unit
     double measured;
     double reference;
-    double tolerance;       // on |measured − reference| / |reference|, or absolute when reference = 0
+    double tolerance; // on |measured − reference| / |reference|, or absolute when reference = 0
     bool pass;
 };
 

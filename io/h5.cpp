@@ -4,11 +4,13 @@ namespace cdem::h5 {
 
 namespace {
 hid_t checked(hid_t id, const std::string& what) {
-    if (id < 0) throw H5Error("HDF5: cannot " + what);
+    if (id < 0)
+        throw H5Error("HDF5: cannot " + what);
     return id;
 }
 void checked_status(herr_t status, const std::string& what) {
-    if (status < 0) throw H5Error("HDF5: cannot " + what);
+    if (status < 0)
+        throw H5Error("HDF5: cannot " + what);
 }
 
 Handle variable_string_type() {
@@ -42,8 +44,8 @@ void write_array(hid_t parent, const std::string& name, const T* data,
 template <class T>
 void write_scalar_attribute(hid_t object, const std::string& name, const T& value, hid_t type) {
     Handle space(H5Screate(H5S_SCALAR), H5Sclose, "create a scalar dataspace");
-    Handle a(H5Acreate2(object, name.c_str(), type, space.id(), H5P_DEFAULT, H5P_DEFAULT),
-             H5Aclose, "create attribute " + name);
+    Handle a(H5Acreate2(object, name.c_str(), type, space.id(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+             "create attribute " + name);
     checked_status(H5Awrite(a.id(), type, &value), "write attribute " + name);
 }
 } // namespace
@@ -53,7 +55,8 @@ Handle::Handle(hid_t id, herr_t (*close)(hid_t), const std::string& what)
 
 Handle& Handle::operator=(Handle&& o) noexcept {
     if (this != &o) {
-        if (id_ >= 0 && close_) close_(id_);
+        if (id_ >= 0 && close_)
+            close_(id_);
         id_ = o.id_;
         close_ = o.close_;
         o.id_ = H5I_INVALID_HID;
@@ -62,10 +65,13 @@ Handle& Handle::operator=(Handle&& o) noexcept {
 }
 
 Handle::~Handle() {
-    if (id_ >= 0 && close_) close_(id_);
+    if (id_ >= 0 && close_)
+        close_(id_);
 }
 
-void quiet_errors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+void quiet_errors() {
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
 
 Handle create_file(const std::string& path) {
     quiet_errors();
@@ -83,8 +89,8 @@ Handle create_group(hid_t parent, const std::string& path) {
     Handle links(H5Pcreate(H5P_LINK_CREATE), H5Pclose, "create link properties");
     checked_status(H5Pset_create_intermediate_group(links.id(), 1), "set intermediate groups");
     const Handle properties = untimed(H5P_GROUP_CREATE);
-    return Handle(H5Gcreate2(parent, path.c_str(), links.id(), properties.id(), H5P_DEFAULT), H5Gclose,
-                  "create group " + path);
+    return Handle(H5Gcreate2(parent, path.c_str(), links.id(), properties.id(), H5P_DEFAULT),
+                  H5Gclose, "create group " + path);
 }
 
 void write(hid_t parent, const std::string& name, const std::vector<double>& data,
@@ -114,15 +120,16 @@ void attribute(hid_t object, const std::string& name, std::int64_t value) {
 void attribute(hid_t object, const std::string& name, const std::vector<std::int32_t>& values) {
     const hsize_t n = values.size();
     Handle space(H5Screate_simple(1, &n, nullptr), H5Sclose, "create a dataspace");
-    Handle a(H5Acreate2(object, name.c_str(), H5T_NATIVE_INT32, space.id(), H5P_DEFAULT,
-                        H5P_DEFAULT),
-             H5Aclose, "create attribute " + name);
+    Handle a(
+        H5Acreate2(object, name.c_str(), H5T_NATIVE_INT32, space.id(), H5P_DEFAULT, H5P_DEFAULT),
+        H5Aclose, "create attribute " + name);
     checked_status(H5Awrite(a.id(), H5T_NATIVE_INT32, values.data()), "write attribute " + name);
 }
 void attribute(hid_t object, const std::string& name, const std::vector<std::string>& values) {
     const Handle type = variable_string_type();
     std::vector<const char*> texts;
-    for (const auto& v : values) texts.push_back(v.c_str());
+    for (const auto& v : values)
+        texts.push_back(v.c_str());
     const hsize_t n = texts.size();
     Handle space(H5Screate_simple(1, &n, nullptr), H5Sclose, "create a dataspace");
     Handle a(H5Acreate2(object, name.c_str(), type.id(), space.id(), H5P_DEFAULT, H5P_DEFAULT),

@@ -12,12 +12,12 @@
 namespace cdem::h5 {
 
 class H5Error : public std::runtime_error {
-public:
+  public:
     using std::runtime_error::runtime_error;
 };
 
 class Handle {
-public:
+  public:
     Handle() = default;
     Handle(hid_t id, herr_t (*close)(hid_t), const std::string& what);
     Handle(const Handle&) = delete;
@@ -27,7 +27,7 @@ public:
     ~Handle();
     [[nodiscard]] hid_t id() const { return id_; }
 
-private:
+  private:
     hid_t id_ = H5I_INVALID_HID;
     herr_t (*close_)(hid_t) = nullptr;
 };

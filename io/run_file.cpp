@@ -25,7 +25,8 @@ struct Frame {
 
 Frame initial_frame(const Particles& p) {
     Frame f{0, 0.0, {}, p.phi0, std::vector<double>(2 * p.size(), 0.0), {}};
-    for (std::size_t k = 0; k < p.size(); ++k) f.position.insert(f.position.end(), {p.x0[k], p.y0[k]});
+    for (std::size_t k = 0; k < p.size(); ++k)
+        f.position.insert(f.position.end(), {p.x0[k], p.y0[k]});
     f.force.assign(2 * p.size(), 0.0);
     return f;
 }
@@ -55,8 +56,10 @@ void write_element(hid_t group, const std::string& name, const std::vector<Frame
     const hsize_t n = frames.size();
     h5::write(element.id(), "step", steps, {n});
     h5::write(element.id(), "time", times, {n});
-    if (components == 1) h5::write(element.id(), "value", values, {n, particles});
-    else h5::write(element.id(), "value", values, {n, particles, components});
+    if (components == 1)
+        h5::write(element.id(), "value", values, {n, particles});
+    else
+        h5::write(element.id(), "value", values, {n, particles, components});
 }
 
 void write_h5md(hid_t file, const TensionResult& r) {
@@ -84,7 +87,8 @@ void write_h5md(hid_t file, const TensionResult& r) {
     write_element(group.id(), layout::force, frames, &Frame::force, n, 2);
     h5::write(group.id(), layout::radius, p.radius, {n});
     std::vector<std::int32_t> species(p.size());
-    for (std::size_t k = 0; k < p.size(); ++k) species[k] = static_cast<std::int32_t>(p.phase[k]);
+    for (std::size_t k = 0; k < p.size(); ++k)
+        species[k] = static_cast<std::int32_t>(p.phase[k]);
     h5::write(group.id(), layout::species, species, {n});
 
     const Bonds& b = r.final_state.bonds;
@@ -107,13 +111,16 @@ void write_curve(hid_t file, const TensionResult& r) {
     const Handle curve = h5::create_group(file, layout::curve);
     const hsize_t n = r.curve.size();
     std::vector<std::int64_t> steps;
-    for (const auto& c : r.curve) steps.push_back(c.step);
+    for (const auto& c : r.curve)
+        steps.push_back(c.step);
     h5::write(curve.id(), "step", steps, {n});
     auto column = [&](const char* name, double CurveSample::*field, const char* unit) {
         std::vector<double> v;
-        for (const auto& c : r.curve) v.push_back(c.*field);
+        for (const auto& c : r.curve)
+            v.push_back(c.*field);
         h5::write(curve.id(), name, v, {n});
-        const Handle set(H5Dopen2(curve.id(), name, H5P_DEFAULT), H5Dclose, std::string("open ") + name);
+        const Handle set(H5Dopen2(curve.id(), name, H5P_DEFAULT), H5Dclose,
+                         std::string("open ") + name);
         h5::attribute(set.id(), "unit", std::string(unit));
     };
     column("time", &CurveSample::time, "s");
@@ -139,42 +146,59 @@ void write_summary(hid_t file, const TensionResult& r) {
     h5::attribute(s.id(), "bonds", r.bonds);
 }
 
-void write_xdmf(const std::filesystem::path& xdmf, const std::string& h5_name, const TensionResult& r) {
-    const auto n = r.final_state.particles.size();
+// One frame of an H5MD element as an XDMF hyperslab of its [frame, particle(, component)] value.
+std::string xdmf_frame(const std::string& h5_name, const char* element, std::size_t frame,
+                       std::size_t particles, std::size_t components) {
+    std::ostringstream s, dims, full, start, count;
+    dims << particles;
+    full << 2 << ' ' << particles;
+    start << frame << " 0";
+    count << "1 " << particles;
+    std::string stride = "1 1";
+    if (components > 1) {
+        dims << ' ' << components;
+        full << ' ' << components;
+        start << " 0";
+        count << ' ' << components;
+        stride = "1 1 1";
+    }
+    const std::size_t rank = components > 1 ? 3 : 2;
+    s << "<DataItem ItemType=\"HyperSlab\" Dimensions=\"" << dims.str() << "\">\n"
+      << "<DataItem Dimensions=\"3 " << rank << "\">" << start.str() << ' ' << stride << ' '
+      << count.str() << "</DataItem>\n"
+      << "<DataItem Format=\"HDF\" NumberType=\"Float\" Precision=\"8\" Dimensions=\"" << full.str()
+      << "\">" << h5_name << ':' << layout::particles << '/' << element
+      << "/value</DataItem>\n</DataItem>\n";
+    return s.str();
+}
+
+void write_xdmf(const std::filesystem::path& xdmf, const std::string& h5_name,
+                const TensionResult& r) {
+    const std::size_t n = r.final_state.particles.size();
     std::ofstream out(xdmf);
     out << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n<Domain>\n"
         << "<Grid Name=\"specimen\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-    for (int frame = 0; frame < 2; ++frame) {
+    for (std::size_t frame = 0; frame < 2; ++frame) {
         const double t = frame == 0 ? 0.0 : r.final_state.time;
-        auto slab = [&](const std::string& element, int components) {
-            std::ostringstream s;
-            const std::string dims = components == 1 ? std::to_string(n) : std::to_string(n) + " " + std::to_string(components);
-            const std::string full = components == 1 ? "2 " + std::to_string(n) : "2 " + std::to_string(n) + " " + std::to_string(components);
-            s << "<DataItem ItemType=\"HyperSlab\" Dimensions=\"" << dims << "\">\n"
-              << "<DataItem Dimensions=\"3 " << (components == 1 ? 2 : 3) << "\">"
-              << frame << (components == 1 ? " 0 1 1 1 " : " 0 0 1 1 1 1 ") << n
-              << (components == 1 ? "" : " " + std::to_string(components)) << "</DataItem>\n"
-              << "<DataItem Format=\"HDF\" NumberType=\"Float\" Precision=\"8\" Dimensions=\"" << full
-              << "\">" << h5_name << ":" << layout::particles << "/" << element << "/value</DataItem>\n"
-              << "</DataItem>\n";
-            return s.str();
-        };
-        out << "<Grid Name=\"frame" << frame << "\" GridType=\"Uniform\">\n<Time Value=\"" << t << "\"/>\n"
-            << "<Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\"/>\n"
-            << "<Geometry GeometryType=\"XY\">\n" << slab(layout::position, 2) << "</Geometry>\n"
+        out << "<Grid Name=\"frame" << frame << "\" GridType=\"Uniform\">\n<Time Value=\"" << t
+            << "\"/>\n<Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\"/>\n"
+            << "<Geometry GeometryType=\"XY\">\n"
+            << xdmf_frame(h5_name, layout::position, frame, n, 2) << "</Geometry>\n"
             << "<Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\">\n"
-            << "<DataItem Format=\"HDF\" NumberType=\"Float\" Precision=\"8\" Dimensions=\"" << n << "\">"
-            << h5_name << ":" << layout::particles << "/radius</DataItem>\n</Attribute>\n"
-            << "<Attribute Name=\"rotation\" AttributeType=\"Scalar\" Center=\"Node\">\n"
-            << slab(layout::rotation, 1) << "</Attribute>\n"
-            << "<Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">\n"
-            << slab(layout::velocity, 2) << "</Attribute>\n"
-            << "<Attribute Name=\"force\" AttributeType=\"Vector\" Center=\"Node\">\n"
-            << slab(layout::force, 2) << "</Attribute>\n"
-            << "</Grid>\n";
+            << "<DataItem Format=\"HDF\" NumberType=\"Float\" Precision=\"8\" Dimensions=\"" << n
+            << "\">" << h5_name << ':' << layout::particles << '/' << layout::radius
+            << "</DataItem>\n</Attribute>\n";
+        const std::pair<const char*, std::size_t> fields[] = {
+            {layout::rotation, 1}, {layout::velocity, 2}, {layout::force, 2}};
+        for (const auto& [element, components] : fields)
+            out << "<Attribute Name=\"" << element << "\" AttributeType=\""
+                << (components == 1 ? "Scalar" : "Vector") << "\" Center=\"Node\">\n"
+                << xdmf_frame(h5_name, element, frame, n, components) << "</Attribute>\n";
+        out << "</Grid>\n";
     }
     out << "</Grid>\n</Domain>\n</Xdmf>\n";
-    if (!out) throw h5::H5Error("cannot write " + xdmf.string());
+    if (!out)
+        throw h5::H5Error("cannot write " + xdmf.string());
 }
 
 } // namespace

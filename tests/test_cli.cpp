@@ -16,25 +16,28 @@ namespace fs = std::filesystem;
 
 struct Outcome {
     int status;
-    std::string output;   // stdout and stderr
+    std::string output; // stdout and stderr
 };
 
 Outcome run(const std::string& arguments) {
     const std::string command = std::string(CDEM_BINARY) + " " + arguments + " 2>&1";
     FILE* pipe = popen(command.c_str(), "r");
-    if (!pipe) return {-1, "popen failed"};
+    if (!pipe)
+        return {-1, "popen failed"};
     std::string output;
     char buffer[4096];
-    while (const std::size_t n = fread(buffer, 1, sizeof buffer, pipe)) output.append(buffer, n);
+    while (const std::size_t n = fread(buffer, 1, sizeof buffer, pipe))
+        output.append(buffer, n);
     const int status = pclose(pipe);
     return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
 }
 
 class Cli : public ::testing::Test {
-protected:
+  protected:
     void SetUp() override {
         dir_ = fs::temp_directory_path() /
-               ("cdem_test_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+               ("cdem_test_cli_" +
+                std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
         fs::remove_all(dir_);
         fs::create_directories(dir_);
     }
@@ -75,7 +78,8 @@ TEST_F(Cli, BadConfigIsExitTwoWithFileLineAndNoOutputLeft) {
     const fs::path out = dir_ / "out.h5";
     const auto r = run("run " + cfg.string() + " -o " + out.string());
     EXPECT_EQ(r.status, 2);
-    EXPECT_CONTAINS(r.output, cfg.string() + ":2:17: key 'solver.local_damping' = 1.5 is out of range");
+    EXPECT_CONTAINS(r.output,
+                    cfg.string() + ":2:17: key 'solver.local_damping' = 1.5 is out of range");
     EXPECT_FALSE(fs::exists(out));
     EXPECT_FALSE(fs::exists(out.string() + ".partial"));
     EXPECT_FALSE(fs::exists(dir_ / "out.xdmf"));
@@ -99,9 +103,12 @@ TEST_F(Cli, MissingConfigAndMissingOutputFolderAreExitTwo) {
 
 TEST_F(Cli, BadSetIsExitTwo) {
     const auto cfg = file("ok.toml", "");
-    const auto r = run("run " + cfg.string() + " -o " + (dir_ / "o.h5").string() + " --set loading.stepz=3");
+    const auto r =
+        run("run " + cfg.string() + " -o " + (dir_ / "o.h5").string() + " --set loading.stepz=3");
     EXPECT_EQ(r.status, 2);
-    EXPECT_CONTAINS(r.output, "--set loading.stepz=3: unknown key 'loading.stepz' (did you mean 'loading.steps'?)");
+    EXPECT_CONTAINS(
+        r.output,
+        "--set loading.stepz=3: unknown key 'loading.stepz' (did you mean 'loading.steps'?)");
 }
 
 TEST_F(Cli, RunWritesTheFileAndPrintsJson) {
@@ -114,7 +121,8 @@ TEST_F(Cli, RunWritesTheFileAndPrintsJson) {
     EXPECT_TRUE(fs::exists(out));
     EXPECT_TRUE(fs::exists(dir_ / "run.xdmf"));
     if (fs::exists("/usr/bin/h5dump")) {
-        const int status = std::system(("/usr/bin/h5dump -H " + out.string() + " >/dev/null").c_str());
+        const int status =
+            std::system(("/usr/bin/h5dump -H " + out.string() + " >/dev/null").c_str());
         EXPECT_EQ(status, 0) << "h5dump cannot read the run file";
     }
 }
@@ -133,7 +141,8 @@ TEST_F(Cli, ConfigDefaultsIsAValidConfigWithEveryKey) {
     const auto r = run("config --defaults");
     ASSERT_EQ(r.status, 0);
     const auto back = cdem::config::load_text(r.output, "defaults");
-    EXPECT_EQ(cdem::config::to_toml(back, false), cdem::config::to_toml(cdem::config::defaults(), false));
+    EXPECT_EQ(cdem::config::to_toml(back, false),
+              cdem::config::to_toml(cdem::config::defaults(), false));
     cdem::RunSettings s{};
     for (const auto& key : cdem::config::declare_keys(s)) {
         const std::string leaf = key.path.substr(key.path.find('.') + 1);

@@ -34,7 +34,7 @@ TEST(Config, DefaultsRoundTripThroughTheirTomlExactly) {
 
 TEST(Config, NumbersRoundTripBitForBit) {
     auto s = cdem::config::defaults();
-    s.solver.damping.local = 0.1 + 0.2;   // not a short decimal
+    s.solver.damping.local = 0.1 + 0.2; // not a short decimal
     s.material.beam_modulus = 1.0 / 3.0 * 1e12;
     const auto back = cdem::config::load_text(cdem::config::to_toml(s, false), "x.toml");
     EXPECT_EQ(back.solver.damping.local, s.solver.damping.local);
@@ -107,8 +107,9 @@ TEST(Config, OutOfRangeNamesValueUnitAndAcceptedRange) {
 }
 
 TEST(Config, NonPositiveModulusIsRejected) {
-    EXPECT_CONTAINS(error_of("[material]\nbeam_modulus = -1e9\n"),
-                    "key 'material.beam_modulus' = -1e+09 Pa is out of range; accepted: 0.0 < value");
+    EXPECT_CONTAINS(
+        error_of("[material]\nbeam_modulus = -1e9\n"),
+        "key 'material.beam_modulus' = -1e+09 Pa is out of range; accepted: 0.0 < value");
     EXPECT_CONTAINS(error_of("[material]\nbeam_modulus = 0\n"), "out of range");
 }
 
@@ -118,13 +119,15 @@ TEST(Config, NotANumberIsRejected) {
 }
 
 TEST(Config, IntegerOutOfRange) {
-    EXPECT_CONTAINS(error_of("[specimen]\nrows = 1\n"),
-                    "key 'specimen.rows' = 1 rows is out of range; accepted: 2 <= value <= 1000000, integer");
+    EXPECT_CONTAINS(
+        error_of("[specimen]\nrows = 1\n"),
+        "key 'specimen.rows' = 1 rows is out of range; accepted: 2 <= value <= 1000000, integer");
 }
 
 TEST(Config, ChoiceListsTheAcceptedValues) {
     const auto e = error_of("[specimen]\nkind = \"hexagonal\"\n");
-    EXPECT_CONTAINS(e, "key 'specimen.kind' = \"hexagonal\" is not accepted; accepted: \"triangular_lattice\"");
+    EXPECT_CONTAINS(
+        e, "key 'specimen.kind' = \"hexagonal\" is not accepted; accepted: \"triangular_lattice\"");
 }
 
 TEST(Config, ValueWhereATableIsExpected) {
@@ -132,8 +135,9 @@ TEST(Config, ValueWhereATableIsExpected) {
 }
 
 TEST(Config, SetOverridesAfterTheFile) {
-    const auto s = cdem::config::load_text("[solver]\nlocal_damping = 0.5\n", "cfg.toml",
-                                           {"solver.local_damping=0.25", "specimen.kind=triangular_lattice"});
+    const auto s =
+        cdem::config::load_text("[solver]\nlocal_damping = 0.5\n", "cfg.toml",
+                                {"solver.local_damping=0.25", "specimen.kind=triangular_lattice"});
     EXPECT_EQ(s.solver.damping.local, 0.25);
 }
 
@@ -143,8 +147,9 @@ TEST(Config, SetErrorsNameTheArgument) {
     EXPECT_CONTAINS(error_of("", {"solver.damping=0.5"}),
                     "--set solver.damping=0.5: unknown key 'solver.damping'");
     EXPECT_CONTAINS(error_of("", {"loading.steps"}), "--set loading.steps: expected key=value");
-    EXPECT_CONTAINS(error_of("", {"loading.steps=many"}),
-                    "--set loading.steps=many: key 'loading.steps' expects an integer, got string \"many\"");
+    EXPECT_CONTAINS(
+        error_of("", {"loading.steps=many"}),
+        "--set loading.steps=many: key 'loading.steps' expects an integer, got string \"many\"");
 }
 
 TEST(Config, MissingFileIsNamed) {

@@ -25,10 +25,12 @@ std::map<std::string, std::string> read_hashes() {
     std::ifstream in(data_file);
     std::string line;
     while (std::getline(in, line)) {
-        if (line.empty() || line[0] == '#') continue;
+        if (line.empty() || line[0] == '#')
+            continue;
         std::istringstream s(line);
         std::string name, eq, value;
-        if (s >> name >> eq >> value && eq == "=") out[name] = value;
+        if (s >> name >> eq >> value && eq == "=")
+            out[name] = value;
     }
     return out;
 }
@@ -38,7 +40,8 @@ void write_hashes(const std::map<std::string, std::string>& hashes) {
     out << "# 64-bit FNV-1a hashes of the dynamic state (core/state_hash.hpp) after a fixed run.\n"
         << "# Exact: no tolerance. Regenerate after a deliberate change of results with\n"
         << "#   CDEM_REGENERATE=1 build/release/tests/test_determinism\n";
-    for (const auto& [name, value] : hashes) out << name << " = " << value << "\n";
+    for (const auto& [name, value] : hashes)
+        out << name << " = " << value << "\n";
 }
 
 std::string hex(std::uint64_t h) {
@@ -50,7 +53,8 @@ std::string hex(std::uint64_t h) {
 std::uint64_t hash_after_steps(int steps) {
     cdem::Model m = cdem::build_tension_model(cdem::config::defaults());
     cdem::compute_initial_forces(m);
-    for (int k = 0; k < steps; ++k) cdem::step(m);
+    for (int k = 0; k < steps; ++k)
+        cdem::step(m);
     return cdem::state_hash(m);
 }
 

@@ -18,7 +18,7 @@ namespace {
 namespace fs = std::filesystem;
 
 class RunFile : public ::testing::Test {
-protected:
+  protected:
     static void SetUpTestSuite() {
         auto s = cdem::config::defaults();
         s.specimen.columns = 8;
@@ -34,7 +34,8 @@ protected:
     }
     void SetUp() override {
         dir_ = fs::temp_directory_path() /
-               ("cdem_test_run_file_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+               ("cdem_test_run_file_" +
+                std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
         fs::remove_all(dir_);
         fs::create_directories(dir_);
     }
@@ -63,21 +64,26 @@ TEST_F(RunFile, SchemaConfigCurveAndSummaryReadBack) {
     const auto path = write("run.h5");
     EXPECT_FALSE(fs::exists(path.string() + ".partial"));
     const auto file = cdem::h5::open_file_read(path.string());
-    EXPECT_EQ(cdem::h5::read_string_attribute(file.id(), layout::schema_attribute), layout::run_schema);
+    EXPECT_EQ(cdem::h5::read_string_attribute(file.id(), layout::schema_attribute),
+              layout::run_schema);
     EXPECT_EQ(cdem::h5::read_int_attribute(file.id(), layout::schema_version_attribute),
               layout::schema_version);
 
-    const cdem::h5::Handle config(H5Gopen2(file.id(), layout::config, H5P_DEFAULT), H5Gclose, "open");
+    const cdem::h5::Handle config(H5Gopen2(file.id(), layout::config, H5P_DEFAULT), H5Gclose,
+                                  "open");
     EXPECT_EQ(cdem::h5::read_string_attribute(config.id(), layout::config_toml),
               cdem::config::to_toml(*settings_, false));
 
     const cdem::h5::Handle curve(H5Gopen2(file.id(), layout::curve, H5P_DEFAULT), H5Gclose, "open");
     const auto stress = cdem::h5::read_doubles(curve.id(), "stress");
     ASSERT_EQ(stress.size(), result_->curve.size());
-    for (std::size_t k = 0; k < stress.size(); ++k) EXPECT_EQ(stress[k], result_->curve[k].stress);
+    for (std::size_t k = 0; k < stress.size(); ++k)
+        EXPECT_EQ(stress[k], result_->curve[k].stress);
 
-    const cdem::h5::Handle summary(H5Gopen2(file.id(), layout::summary, H5P_DEFAULT), H5Gclose, "open");
-    EXPECT_EQ(cdem::h5::read_double_attribute(summary.id(), "youngs_modulus"), result_->youngs_modulus);
+    const cdem::h5::Handle summary(H5Gopen2(file.id(), layout::summary, H5P_DEFAULT), H5Gclose,
+                                   "open");
+    EXPECT_EQ(cdem::h5::read_double_attribute(summary.id(), "youngs_modulus"),
+              result_->youngs_modulus);
     EXPECT_EQ(cdem::h5::read_int_attribute(summary.id(), "disks"), result_->disks);
 }
 
@@ -89,13 +95,13 @@ TEST_F(RunFile, ParticlesFollowH5md) {
     EXPECT_GT(H5Aexists_by_name(file.id(), "/h5md", "version", H5P_DEFAULT), 0);
     EXPECT_GT(H5Lexists(file.id(), "/h5md/author", H5P_DEFAULT), 0);
     EXPECT_GT(H5Lexists(file.id(), "/h5md/creator", H5P_DEFAULT), 0);
-    const cdem::h5::Handle position(H5Gopen2(file.id(), "/particles/specimen/position", H5P_DEFAULT),
-                                    H5Gclose, "open");
+    const cdem::h5::Handle position(
+        H5Gopen2(file.id(), "/particles/specimen/position", H5P_DEFAULT), H5Gclose, "open");
     const auto value = cdem::h5::read_doubles(position.id(), "value");
     const auto& p = result_->final_state.particles;
-    ASSERT_EQ(value.size(), 2 * 2 * p.size());   // [frame, particle, xy]
+    ASSERT_EQ(value.size(), 2 * 2 * p.size()); // [frame, particle, xy]
     EXPECT_EQ(value[0], p.x0[0]);
-    EXPECT_EQ(value[2 * p.size() + 1], p.y[0]);  // frame 1 is the final state
+    EXPECT_EQ(value[2 * p.size() + 1], p.y[0]); // frame 1 is the final state
     const auto time = cdem::h5::read_doubles(position.id(), "time");
     ASSERT_EQ(time.size(), 2u);
     EXPECT_EQ(time[1], result_->final_state.time);

@@ -15,19 +15,20 @@ namespace cdem::test {
 
 inline std::uint64_t test_seed(std::uint64_t fallback) {
     std::uint64_t seed = fallback;
-    if (const char* env = std::getenv("CDEM_TEST_SEED")) seed = std::stoull(env);
+    if (const char* env = std::getenv("CDEM_TEST_SEED"))
+        seed = std::stoull(env);
     std::cout << "[ seed     ] CDEM_TEST_SEED=" << seed << "\n";
     return seed;
 }
 
 class Random {
-public:
+  public:
     explicit Random(std::uint64_t seed) : engine_(seed) {}
     double uniform(double a, double b) {
         return boost::random::uniform_real_distribution<double>(a, b)(engine_);
     }
 
-private:
+  private:
     boost::random::mt19937_64 engine_;
 };
 

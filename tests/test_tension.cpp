@@ -19,7 +19,9 @@ cdem::RunSettings small_lattice() {
     return s;
 }
 
-double relative(double a, double b) { return std::abs(a - b) / std::abs(b); }
+double relative(double a, double b) {
+    return std::abs(a - b) / std::abs(b);
+}
 
 // Effective plane moduli of an infinite triangular lattice of Euler–Bernoulli beams with rigid
 // joints under homogeneous strain (node rotations vanish by symmetry): with k_a = E S/L0 and
@@ -43,7 +45,7 @@ TEST(Tension, ReactionsOnOppositeEdgesAgreeAtTheDefaultLoadingRate) {
     std::cout << "max |R_left + R_right|/|R_right| over the second half of loading: "
               << r.reaction_mismatch << "\n";
     EXPECT_LT(r.reaction_mismatch, 0.02);
-    EXPECT_LT(r.kinetic_to_strain, 1e-6);   // relaxed at the end: static equilibrium
+    EXPECT_LT(r.kinetic_to_strain, 1e-6); // relaxed at the end: static equilibrium
     EXPECT_GT(r.youngs_modulus, 0.0);
 }
 
@@ -57,8 +59,8 @@ TEST(Tension, DoublingTheBeamModulusDoublesTheMacroModulus) {
     const auto a = cdem::run_uniaxial_tension(s);
     s.material.beam_modulus *= 2.0;
     const auto b = cdem::run_uniaxial_tension(s);
-    std::cout << "E_M " << a.youngs_modulus << " -> " << b.youngs_modulus << " after " << a.final_state.step
-              << " and " << b.final_state.step << " steps\n";
+    std::cout << "E_M " << a.youngs_modulus << " -> " << b.youngs_modulus << " after "
+              << a.final_state.step << " and " << b.final_state.step << " steps\n";
     ASSERT_TRUE(a.relaxed && b.relaxed);
     EXPECT_LT(relative(b.youngs_modulus, 2.0 * a.youngs_modulus), 1e-9);
     EXPECT_LT(relative(b.poisson_ratio, a.poisson_ratio), 1e-7);
@@ -80,7 +82,8 @@ TEST(Tension, ResponseIsLinearInTheImposedStrain) {
             max_deviation =
                 std::max(max_deviation, std::abs(c.stress - large.youngs_modulus * c.strain) /
                                             (large.youngs_modulus * c.strain));
-    std::cout << "largest deviation of the loading curve from E_M * strain: " << max_deviation << "\n";
+    std::cout << "largest deviation of the loading curve from E_M * strain: " << max_deviation
+              << "\n";
     EXPECT_LT(max_deviation, 0.05);
 }
 

@@ -11,8 +11,10 @@ namespace {
 
 const cdem::VerificationCase& find_case(const std::string& name) {
     const auto& cases = cdem::verification_cases();
-    const auto it = std::find_if(cases.begin(), cases.end(), [&](auto& c) { return c.name == name; });
-    if (it == cases.end()) throw std::runtime_error("no verification case " + name);
+    const auto it =
+        std::find_if(cases.begin(), cases.end(), [&](auto& c) { return c.name == name; });
+    if (it == cases.end())
+        throw std::runtime_error("no verification case " + name);
     return *it;
 }
 
@@ -21,7 +23,7 @@ TEST(Verification, CantileverTipDeflectionMatchesEulerBernoulli) {
     std::cout << "tip deflection " << r.measured << " vs F L^3/(3EI) = " << r.reference << "\n";
     EXPECT_TRUE(r.pass);
     EXPECT_LE(std::abs(r.measured - r.reference) / r.reference, 5e-3);
-    EXPECT_GT(r.measured, 0.0);   // deflects along the force
+    EXPECT_GT(r.measured, 0.0); // deflects along the force
 }
 
 TEST(Verification, TwoDiskEnergyDoesNotDrift) {
@@ -34,7 +36,8 @@ TEST(Verification, TwoDiskEnergyDoesNotDrift) {
 TEST(Verification, EveryCaseHasAUniqueNameAndAFiniteResult) {
     const auto& cases = cdem::verification_cases();
     for (std::size_t a = 0; a < cases.size(); ++a)
-        for (std::size_t b = a + 1; b < cases.size(); ++b) EXPECT_NE(cases[a].name, cases[b].name);
+        for (std::size_t b = a + 1; b < cases.size(); ++b)
+            EXPECT_NE(cases[a].name, cases[b].name);
     for (const auto& c : cases) {
         const auto r = c.run();
         EXPECT_EQ(r.name, c.name);
