@@ -96,13 +96,15 @@ std::vector<Key> declare_keys(RunSettings& s) {
                open_closed(0.0, 2.0)),
         // [bonding] ------------------------------------------------------------------------
         number("bonding.gap_tolerance", &s.bonding.gap_tolerance, 1e-6, "1",
-               "pairs with gap <= gap_tolerance * mean radius are bonded (MODEL.md §2)",
-               between(0.0, 1.0)),
+               "pairs with gap <= gap_tolerance * mean radius are bonded (MODEL.md §2); "
+               "positive, since disks in contact are only in contact to round-off",
+               open_closed(0.0, 1.0)),
         // [solver] -------------------------------------------------------------------------
         number("solver.time_step_safety", &s.solver.time_step_safety, 0.1, "1",
                "c_dt: time step = c_dt * min over bonds of sqrt(m/k_axial), sqrt(J/k_rotation) "
-               "(MODEL.md §4)",
-               open_closed(0.0, 1.0)),
+               "(MODEL.md §4); lattices go unstable near 0.67 (tests/test_step.cpp), hence the "
+               "bound",
+               open_closed(0.0, 0.5)),
         number("solver.local_damping", &s.solver.damping.local, 0.7, "1",
                "Cundall local damping coefficient alpha (MODEL.md §4)", from_below(0.0, 1.0)),
         number("solver.viscous_damping", &s.solver.damping.viscous, 0.0, "1/s",

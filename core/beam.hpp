@@ -8,16 +8,22 @@
 
 namespace cdem {
 
-// Maps an angle into (−π, π]. Exact for |a| < 3π, which is all a beam ever needs: the chord
-// rotation comes from atan2 (already in range) and the end rotations differ from it by a disk
-// rotation increment wrapped the same way.
+// Maps an angle into (−π, π], for any magnitude: disk rotations are stored unwrapped, so a
+// fragment spinning for several turns has |φ − φ0| ≫ π. The common case (|a| ≤ 3π: every chord
+// rotation, and rotation increments of loaded bonds) is one add; the rare case falls back to
+// std::remainder, which is exact.
 inline double wrap_angle(double a) {
-    constexpr double two_pi = 2.0 * std::numbers::pi;
-    if (a > std::numbers::pi)
+    constexpr double pi = std::numbers::pi, two_pi = 2.0 * std::numbers::pi;
+    if (a > pi) {
         a -= two_pi;
-    else if (a <= -std::numbers::pi)
+        if (a > pi)
+            a = std::remainder(a, two_pi);
+    } else if (a <= -pi) {
         a += two_pi;
-    return a;
+        if (a <= -pi)
+            a = std::remainder(a, two_pi);
+    }
+    return a <= -pi ? a + two_pi : a; // remainder may return −π exactly
 }
 
 struct BeamRest {

@@ -20,7 +20,7 @@ struct LatticeSpec {
 // row, left to right, so that neighbours in memory are neighbours in space.
 Particles triangular_lattice(const LatticeSpec& spec);
 
-// Number of disks and of nearest-neighbour pairs of that lattice (for sizing benchmarks).
+// Number of disks of that lattice (for sizing benchmarks and tests).
 std::int64_t triangular_lattice_disks(std::int64_t columns, std::int64_t rows);
 
 } // namespace cdem

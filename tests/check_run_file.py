@@ -5,7 +5,10 @@ import os
 import subprocess
 import sys
 
+import xml.etree.ElementTree as ElementTree
+
 import h5py
+import numpy as np
 
 
 def main():
@@ -30,7 +33,40 @@ def main():
         assert curve["stress"].shape == curve["strain"].shape == curve["step"].shape
         assert f["summary"].attrs["youngs_modulus"] > 0
         assert "[loading]" in f["config"].attrs["toml"]
-    print("h5py reads", out, "with", n, "disks: OK")
+    check_xdmf(out[:-3] + ".xdmf", workdir, n)
+    print("h5py reads", out, "with", n, "disks, and its XDMF resolves: OK")
+
+
+def resolve(item, workdir):
+    """The array an XDMF DataItem stands for: an HDF reference or a hyperslab of one."""
+    dims = tuple(int(d) for d in item.get("Dimensions").split())
+    if item.get("ItemType") == "HyperSlab":
+        selection, source = list(item)
+        start, stride, count = np.array(selection.text.split(), dtype=int).reshape(3, -1)
+        data = resolve(source, workdir)
+        index = tuple(slice(b, b + c * s, s) for b, s, c in zip(start, stride, count))
+        return data[index].reshape(dims)
+    assert item.get("Format") == "HDF", item.attrib
+    name, path = item.text.strip().split(":", 1)
+    with h5py.File(os.path.join(workdir, name), "r") as f:
+        data = f[path][()]
+    assert data.shape == dims, (path, data.shape, dims)
+    return data
+
+
+def check_xdmf(xdmf, workdir, n):
+    """Every DataItem of the XDMF companion resolves to an array of the declared shape."""
+    root = ElementTree.parse(xdmf).getroot()
+    grids = root.findall("./Domain/Grid/Grid")
+    assert len(grids) == 2, len(grids)
+    for grid in grids:
+        assert int(grid.find("Topology").get("NumberOfElements")) == n
+        xy = resolve(grid.find("Geometry/DataItem"), workdir)
+        assert xy.shape == (n, 2), xy.shape
+        for attribute in grid.findall("Attribute"):
+            values = resolve(attribute.find("DataItem"), workdir)
+            assert values.shape[0] == n, (attribute.get("Name"), values.shape)
+            assert np.all(np.isfinite(values)), attribute.get("Name")
 
 
 if __name__ == "__main__":
