@@ -56,7 +56,9 @@ int run_command(const std::string& config_path, const std::string& output,
                   << ", \"youngs_modulus\": " << json_number(r.youngs_modulus)
                   << ", \"poisson_ratio\": " << json_number(r.poisson_ratio)
                   << ", \"reaction_mismatch\": " << json_number(r.reaction_mismatch)
-                  << ", \"kinetic_to_strain\": " << json_number(r.kinetic_to_strain) << "}\n";
+                  << ", \"kinetic_to_strain\": " << json_number(r.kinetic_to_strain)
+                  << ", \"unbalanced_force_ratio\": " << json_number(r.unbalanced_force_ratio)
+                  << ", \"relaxed\": " << (r.relaxed ? "true" : "false") << "}\n";
     } else {
         std::printf("uniaxial tension of a %lld-disk lattice, %lld bonds, %lld steps of %.4g s\n",
                     static_cast<long long>(r.disks), static_cast<long long>(r.bonds),
@@ -65,6 +67,14 @@ int run_command(const std::string& config_path, const std::string& output,
         std::printf("  quasi-static: reactions left/right differ by at most %.3g %% in the second "
                     "half of the loading; kinetic/strain energy at the end %.3g\n",
                     100.0 * r.reaction_mismatch, r.kinetic_to_strain);
+        if (r.relaxed)
+            std::printf("  static equilibrium: unbalanced force %.3g of the load\n",
+                        r.unbalanced_force_ratio);
+        else
+            std::printf(
+                "  warning: not relaxed within loading.relax_steps: unbalanced force %.3g "
+                "of the load (loading.relax_tolerance %.3g); E_M and nu_M are approximate\n",
+                r.unbalanced_force_ratio, settings.loading.relax_tolerance);
         std::printf("  written: %s (+ %s for ParaView)\n", output.c_str(),
                     cdem::io::xdmf_path(out).string().c_str());
     }

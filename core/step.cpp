@@ -106,10 +106,15 @@ void measure_reactions(std::vector<BoundarySet>& sets, const Particles& p) {
 namespace {
 // Cundall's local damping: a force opposed to the velocity with magnitude α |F|. It removes
 // energy in proportion to the unbalanced force, so a body in steady motion is not slowed.
+// Written without branches: the sign of a velocity is random from disk to disk, and a branch on it
+// mispredicts about once per disk (it cost 14 % of a step).
 inline double local_damping_force(double force, double velocity, double alpha) {
-    if (velocity == 0.0)
-        return 0.0;
-    return -alpha * std::abs(force) * (velocity > 0.0 ? 1.0 : -1.0);
+    const double sign = static_cast<double>((velocity > 0.0) - (velocity < 0.0));
+    return -alpha * std::abs(force) * sign;
+}
+// 1 for a free DOF, 0 for a held one.
+inline double free_dof(std::uint8_t held, std::uint8_t bit) {
+    return (held & bit) ? 0.0 : 1.0;
 }
 } // namespace
 
@@ -119,15 +124,13 @@ void apply_damping(Particles& p, const Damping& d) {
     const std::size_t n = p.size();
     for (std::size_t k = 0; k < n; ++k) {
         const std::uint8_t held = p.held[k];
-        if (!(held & dof::x))
-            p.fx[k] +=
-                local_damping_force(p.fx[k], p.vx[k], d.local) - d.viscous * p.mass[k] * p.vx[k];
-        if (!(held & dof::y))
-            p.fy[k] +=
-                local_damping_force(p.fy[k], p.vy[k], d.local) - d.viscous * p.mass[k] * p.vy[k];
-        if (!(held & dof::rotation))
-            p.torque[k] += local_damping_force(p.torque[k], p.omega[k], d.local) -
-                           d.viscous * p.inertia[k] * p.omega[k];
+        p.fx[k] += free_dof(held, dof::x) * (local_damping_force(p.fx[k], p.vx[k], d.local) -
+                                             d.viscous * p.mass[k] * p.vx[k]);
+        p.fy[k] += free_dof(held, dof::y) * (local_damping_force(p.fy[k], p.vy[k], d.local) -
+                                             d.viscous * p.mass[k] * p.vy[k]);
+        p.torque[k] +=
+            free_dof(held, dof::rotation) * (local_damping_force(p.torque[k], p.omega[k], d.local) -
+                                             d.viscous * p.inertia[k] * p.omega[k]);
     }
 }
 

@@ -139,6 +139,9 @@ void write_summary(hid_t file, const TensionResult& r) {
     h5::attribute(s.id(), "poisson_ratio", r.poisson_ratio);
     h5::attribute(s.id(), "reaction_mismatch", r.reaction_mismatch);
     h5::attribute(s.id(), "kinetic_to_strain", r.kinetic_to_strain);
+    h5::attribute(s.id(), "unbalanced_force_ratio", r.unbalanced_force_ratio);
+    h5::attribute(s.id(), "relaxed", std::int64_t{r.relaxed ? 1 : 0});
+    h5::attribute(s.id(), "steps", r.final_state.step);
     h5::attribute(s.id(), "time_step", r.time_step);
     h5::attribute(s.id(), "width", r.width);
     h5::attribute(s.id(), "height", r.height);

@@ -506,4 +506,28 @@ TEST(BeamWrap, RigidRotationByManyTurnsGivesNoStrain) {
     }
 }
 
+// The chord rotation's fast path (a series of asin for small rotations) agrees with std::atan2 to
+// a few ulp on both sides of its threshold, and the fallback covers every other direction.
+TEST(BeamChordAngle, AgreesWithAtan2EverywhereAndAcrossTheFastPathThreshold) {
+    Random rng(cdem::test::test_seed(64));
+    double worst = 0.0;
+    auto check = [&](double angle) {
+        const double c = std::sin(angle), d = std::cos(angle);
+        const double fast = cdem::chord_angle(c, d), reference = std::atan2(c, d);
+        const double error = std::abs(fast - reference) / std::max(std::abs(reference), 1e-300);
+        worst = std::max(worst, error);
+        ASSERT_LE(error, 4e-16) << "angle " << angle;
+    };
+    const double threshold = std::asin(1.0 / 64.0);
+    for (int n = 0; n < 20000; ++n) {
+        check(rng.uniform(-2.0 * threshold, 2.0 * threshold));
+        check(rng.uniform(-pi, pi));
+        check(rng.uniform(-1e-6, 1e-6));
+    }
+    for (const double a : {0.0, 1e-300, -1e-300, threshold, -threshold, std::nextafter(threshold, 1.0),
+                           0.5 * pi, pi, -0.5 * pi})
+        check(a);
+    std::cout << "largest relative difference from atan2: " << worst << "\n";
+}
+
 } // namespace

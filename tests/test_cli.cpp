@@ -118,6 +118,7 @@ TEST_F(Cli, RunWritesTheFileAndPrintsJson) {
     ASSERT_EQ(r.status, 0) << r.output;
     EXPECT_CONTAINS(r.output, "\"youngs_modulus\": ");
     EXPECT_CONTAINS(r.output, "\"poisson_ratio\": ");
+    EXPECT_CONTAINS(r.output, "\"relaxed\": ");
     EXPECT_TRUE(fs::exists(out));
     EXPECT_TRUE(fs::exists(dir_ / "run.xdmf"));
     if (fs::exists("/usr/bin/h5dump")) {

@@ -1,0 +1,100 @@
+#!/usr/bin/env bash
+# Builds and runs the core's benchmark suite (bench/README.md) and writes the medians of five
+# repetitions to bench/results/<machine>.csv, <machine> being the CPU model and the number of
+# CPUs, e.g. amd-epyc-2cpu. Extra arguments go to cdem_bench (e.g. --benchmark_filter=FullStep)
+# and send the CSV to build/bench/<machine>.csv instead; CDEM_BENCH_MACHINE overrides the machine
+# name, CDEM_BENCH_JOBS the build parallelism.
+set -euo pipefail
+
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$root"
+
+scripts/setup-debian.sh
+cmake --preset bench
+# Only the benchmark and what it links: the app and the I/O library are not needed here.
+cmake --build build/bench -j "${CDEM_BENCH_JOBS:-2}" --target cdem_bench
+
+sanitise() {
+  tr '[:upper:]' '[:lower:]' |
+    sed -E 's/\((r|tm)\)//g; s/(^|[^a-z0-9])(cpu|processor)([^a-z0-9]|$)/\1\3/g' |
+    sed -E 's/[^a-z0-9]+/-/g; s/^-+//; s/-+$//' | cut -c1-48 | sed -E 's/-+$//'
+}
+if [ -n "${CDEM_BENCH_MACHINE:-}" ]; then
+  machine="$(printf '%s' "$CDEM_BENCH_MACHINE" | sanitise)"
+else
+  # x86 kernels name the CPU in "model name"; some ARM kernels do not, hence the fallback.
+  model="$(grep -m1 -i '^model name' /proc/cpuinfo | cut -d: -f2- || true)"
+  [ -n "$model" ] || model="$(uname -m)"
+  machine="$(printf '%s' "$model" | sanitise)-$(nproc)cpu"
+fi
+
+# A run with extra arguments (a filter, other repetitions) is not the reference set of numbers:
+# it goes to the build directory and leaves the committed results alone.
+if [ $# -eq 0 ]; then
+  out="bench/results/${machine}.csv"
+else
+  out="build/bench/${machine}.csv"
+fi
+mkdir -p "$(dirname "$out")"
+tmp="$(mktemp "${out}.XXXXXX")"
+trap 'rm -f "$tmp"' EXIT
+
+# Other processes share the caches and, on virtual machines, often the physical core: a busy
+# machine makes every number larger. Say so rather than let it pass unnoticed. The load average
+# lags by a minute, so the CPUs' busy share over the last two seconds is what decides the warning.
+cpu_ticks() { awk '/^cpu / { print $2 + $3 + $4 + $5 + $6 + $7 + $8 + $9, $5 + $6 }' /proc/stat; }
+read -r total0 idle0 < <(cpu_ticks)
+sleep 2
+read -r total1 idle1 < <(cpu_ticks)
+busy="$(awk -v t=$((total1 - total0)) -v i=$((idle1 - idle0)) 'BEGIN { printf "%.0f", t ? 100 * (t - i) / t : 0 }')"
+read -r load1 _ < /proc/loadavg
+echo "bench: machine ${machine}, CPUs ${busy}% busy, load average ${load1} before the run"
+if [ "$busy" -gt 10 ]; then
+  echo "bench: warning: the machine is busy; timings will be pessimistic" >&2
+fi
+
+# Benchmark context (CPU, caches, load) goes to stderr, the CSV to stdout.
+build/bench/bench/cdem_bench \
+  --benchmark_format=csv \
+  --benchmark_repetitions=5 \
+  --benchmark_report_aggregates_only=true \
+  --benchmark_min_time=0.5 \
+  "$@" > "$tmp"
+if [ "$(wc -l < "$tmp")" -lt 2 ]; then
+  echo "bench: no benchmark ran; ${out} left as it was" >&2
+  exit 1
+fi
+mv "$tmp" "$out"
+trap - EXIT
+echo "bench: wrote ${out}"
+
+python3 - "$out" <<'EOF'
+import csv
+import sys
+
+rows = {}
+with open(sys.argv[1], newline="") as f:
+    for r in csv.DictReader(f):
+        name = r["name"]
+        for agg in ("median", "cv"):
+            if name.endswith("_" + agg):
+                rows.setdefault(name[: -len(agg) - 1], {})[agg] = r
+
+print(f"{'benchmark':<14} {'lattice':>9} {'disks':>7} {'bonds':>7} {'time/step':>12} "
+      f"{'ns/bond-step':>12} {'ns/disk-step':>12} {'cv':>6}")
+for name, aggs in rows.items():
+    med = aggs.get("median")
+    if med is None:
+        continue
+    parts = name.split("/")
+    dims = {k: v for k, v in (p.split(":") for p in parts[1:] if ":" in p)}
+    lattice = f"{dims.get('columns', '?')}x{dims.get('rows', '?')}"
+    cv = aggs.get("cv")
+    # The counters' cv: Google Benchmark 1.7 scales the time columns of _cv rows like times.
+    cv_text = f"{100 * float(cv['ns_per_bond_step']):.1f}%" if cv else "-"
+    print(f"{parts[0]:<14} {lattice:>9} {float(med['disks']):>7.0f} {float(med['bonds']):>7.0f} "
+          f"{float(med['real_time']):>9.0f} {med['time_unit']:<2} "
+          f"{float(med['ns_per_bond_step']):>12.1f} {float(med['ns_per_disk_step']):>12.1f} "
+          f"{cv_text:>6}")
+print("(medians over the repetitions, wall-clock time; cv: coefficient of variation over them)")
+EOF
