@@ -6,13 +6,16 @@
 #include "core/uniaxial_tension.hpp"
 #include "core/verification.hpp"
 #include "io/h5.hpp"
+#include "io/packing_file.hpp"
 #include "io/run_file.hpp"
 
 #include <CLI/CLI.hpp>
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 namespace {
@@ -25,24 +28,60 @@ std::string json_number(double v) {
     return cdem::config::format_number(v);
 }
 
+// Bad input of any kind: the message, and exit status 2.
+struct BadInput : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+cdem::RunSettings load_settings(const std::string& path,
+                                const std::vector<std::string>& overrides) {
+    try {
+        return cdem::config::load_file(path, overrides);
+    } catch (const cdem::config::ConfigError& e) {
+        throw BadInput(e.what());
+    }
+}
+
+void check_output_folder(const std::string& output) {
+    const std::filesystem::path out(output);
+    if (!out.parent_path().empty() && !std::filesystem::is_directory(out.parent_path()))
+        throw BadInput("-o " + output + ": folder " + out.parent_path().string() +
+                       " does not exist");
+}
+
+// The specimen of the settings: built (lattice, packing) or loaded (a packing file). Layouts and
+// files that cannot be had are bad input.
+cdem::Specimen make_specimen(const cdem::RunSettings& s) {
+    try {
+        if (s.specimen.kind == "file") {
+            if (s.specimen.file.empty())
+                throw BadInput("specimen.kind = \"file\" needs specimen.file, the packing to load");
+            auto loaded = cdem::io::read_packing_file(s.specimen.file, s.material.density,
+                                                      s.specimen.thickness);
+            return cdem::specimen_from_disks(std::move(loaded.particles),
+                                             {0.0, 0.0, loaded.width, loaded.height}, loaded.pairs,
+                                             s);
+        }
+        return cdem::build_specimen(s);
+    } catch (const cdem::io::FileError& e) {
+        throw BadInput(std::string("specimen.file: ") + e.what());
+    } catch (const cdem::LayoutError& e) {
+        throw BadInput(std::string("[fibres]: ") + e.what());
+    } catch (const std::invalid_argument& e) {
+        throw BadInput(e.what());
+    }
+}
+
 int run_command(const std::string& config_path, const std::string& output,
                 const std::vector<std::string>& overrides, bool json, bool quiet) {
-    cdem::RunSettings settings;
-    try {
-        settings = cdem::config::load_file(config_path, overrides);
-    } catch (const cdem::config::ConfigError& e) {
-        std::cerr << "error: " << e.what() << "\n";
-        return exit_bad_input;
-    }
+    const cdem::RunSettings settings = load_settings(config_path, overrides);
+    check_output_folder(output);
     const std::filesystem::path out(output);
-    if (!out.parent_path().empty() && !std::filesystem::is_directory(out.parent_path())) {
-        std::cerr << "error: -o " << output << ": folder " << out.parent_path().string()
-                  << " does not exist\n";
-        return exit_bad_input;
-    }
+    cdem::Specimen specimen = make_specimen(settings);
     cdem::app::ProgressBar bar("tension", quiet || json);
     const cdem::TensionResult r = cdem::run_uniaxial_tension(
-        settings, [&](std::int64_t done, std::int64_t total) { bar.update(done, total); });
+        settings, std::move(specimen),
+        [&](std::int64_t done, std::int64_t total) { bar.update(done, total); });
     try {
         cdem::io::write_run_file(out, cdem::config::to_toml(settings, false), r);
     } catch (const std::exception& e) {
@@ -60,9 +99,11 @@ int run_command(const std::string& config_path, const std::string& output,
                   << ", \"unbalanced_force_ratio\": " << json_number(r.unbalanced_force_ratio)
                   << ", \"relaxed\": " << (r.relaxed ? "true" : "false") << "}\n";
     } else {
-        std::printf("uniaxial tension of a %lld-disk lattice, %lld bonds, %lld steps of %.4g s\n",
-                    static_cast<long long>(r.disks), static_cast<long long>(r.bonds),
-                    static_cast<long long>(r.final_state.step), r.time_step);
+        std::printf("uniaxial tension of a %lld-disk %s, %lld bonds, %lld steps of %.4g s\n",
+                    static_cast<long long>(r.disks),
+                    settings.specimen.kind == "triangular_lattice" ? "lattice" : "packing",
+                    static_cast<long long>(r.bonds), static_cast<long long>(r.final_state.step),
+                    r.time_step);
         std::printf("  E_M  = %.6g Pa\n  nu_M = %.6g\n", r.youngs_modulus, r.poisson_ratio);
         std::printf("  quasi-static: reactions left/right differ by at most %.3g %% in the second "
                     "half of the loading; kinetic/strain energy at the end %.3g\n",
@@ -78,6 +119,84 @@ int run_command(const std::string& config_path, const std::string& output,
         std::printf("  written: %s (+ %s for ParaView)\n", output.c_str(),
                     cdem::io::xdmf_path(out).string().c_str());
     }
+    return 0;
+}
+
+int pack_command(const std::string& config_path, const std::string& output,
+                 std::vector<std::string> overrides, const std::optional<std::int64_t>& seed,
+                 bool json) {
+    if (seed)
+        overrides.push_back("packing.seed=" + std::to_string(*seed));
+    overrides.push_back("specimen.kind=packing");
+    const cdem::RunSettings settings = load_settings(config_path, overrides);
+    check_output_folder(output);
+    if (!json)
+        std::fprintf(stderr, "pack: %lld disks, growth rate %g, seed %lld ...\n",
+                     static_cast<long long>(settings.packing.disks), settings.packing.growth_rate,
+                     static_cast<long long>(settings.packing.seed));
+    const auto start = std::chrono::steady_clock::now();
+    const cdem::Specimen specimen = make_specimen(settings);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const cdem::SpecimenQuality q = cdem::specimen_quality(specimen);
+    try {
+        cdem::io::write_packing_file(output, cdem::config::to_toml(settings, false), specimen, q,
+                                     settings.packing.seed, settings.fibres.seed);
+    } catch (const std::exception& e) {
+        std::cerr << "error: writing " << output << ": " << e.what() << "\n";
+        return 1;
+    }
+    const auto& st = specimen.packing;
+    if (json) {
+        std::ostringstream h;
+        for (std::size_t k = 0; k < q.coordination_histogram.size(); ++k)
+            h << (k ? ", " : "") << q.coordination_histogram[k];
+        std::cout << "{\"output\": \"" << output << "\", \"n_particles\": " << q.disks
+                  << ", \"n_bonds\": " << q.bonds << ", \"compacity\": " << json_number(q.compacity)
+                  << ", \"coordination_mean\": " << json_number(q.coordination_mean)
+                  << ", \"coordination_histogram\": [" << h.str() << "]"
+                  << ", \"radius_mean\": " << json_number(q.radius_mean)
+                  << ", \"radius_cov\": " << json_number(q.radius_cov)
+                  << ", \"fabric_anisotropy\": " << json_number(q.fabric_anisotropy)
+                  << ", \"n_rattlers\": " << q.rattlers
+                  << ", \"max_overlap\": " << json_number(q.max_overlap)
+                  << ", \"gap_tolerance\": " << json_number(q.gap_tolerance)
+                  << ", \"fibre_fraction\": " << json_number(q.fibre_fraction_disks)
+                  << ", \"fibre_fraction_circles\": " << json_number(q.fibre_fraction_circles)
+                  << ", \"n_fibres\": " << q.n_fibres
+                  << ", \"min_fibre_gap\": " << json_number(q.min_fibre_gap)
+                  << ", \"collisions\": " << st.collisions
+                  << ", \"jammed\": " << (st.jammed ? "true" : "false")
+                  << ", \"seconds\": " << json_number(seconds)
+                  << ", \"seed\": " << settings.packing.seed << "}\n";
+        return 0;
+    }
+    std::printf(
+        "packing of %lld disks in %.2f s (%lld collisions, %.0f per disk; %s at %.4f of the "
+        "target scale)\n",
+        static_cast<long long>(q.disks), seconds, static_cast<long long>(st.collisions),
+        static_cast<double>(st.collisions) /
+            static_cast<double>(std::max<std::int64_t>(q.disks, 1)),
+        st.jammed ? "jammed" : "reached the target", st.final_scale);
+    std::printf("  compacity          %.4f (target %.4f)\n", q.compacity,
+                settings.packing.target_compacity);
+    std::printf("  coordination       %.3f (gap tolerance %.4g mean radii)\n", q.coordination_mean,
+                q.gap_tolerance);
+    std::printf("  coordination hist ");
+    for (std::size_t k = 0; k < q.coordination_histogram.size(); ++k)
+        std::printf(" %zu:%lld", k, static_cast<long long>(q.coordination_histogram[k]));
+    std::printf("\n  radius             mean %.6g m, CoV %.4f\n", q.radius_mean, q.radius_cov);
+    std::printf("  fabric anisotropy  %.4f\n", q.fabric_anisotropy);
+    std::printf("  rattlers           %lld (%s)\n", static_cast<long long>(q.rattlers),
+                settings.bonding.rattlers == "bond" ? "bonded to nearest neighbours" : "removed");
+    std::printf("  largest overlap    %.3g mean radii\n", q.max_overlap);
+    if (q.n_fibres > 0)
+        std::printf(
+            "  fibres             %lld, V_f %.4f from disks, %.4f from circles, min gap %.4g m\n",
+            static_cast<long long>(q.n_fibres), q.fibre_fraction_disks, q.fibre_fraction_circles,
+            q.min_fibre_gap);
+    std::printf("  written: %s (+ %s for ParaView)\n", output.c_str(),
+                cdem::io::xdmf_path(output).string().c_str());
     return 0;
 }
 
@@ -145,6 +264,21 @@ int main(int argc, char** argv) {
     run->add_flag("--json", json, "print the summary as JSON");
     run->add_flag("-q,--quiet", quiet, "no progress bar");
 
+    auto* pack = app.add_subcommand(
+        "pack", "Generate a Lubachevsky-Stillinger packing (with holes and fibres), bond it, "
+                "print its quality report and write it to HDF5 (H5MD) with an XDMF companion");
+    std::string pack_config, pack_output;
+    std::vector<std::string> pack_overrides;
+    std::optional<std::int64_t> pack_seed;
+    bool pack_json = false;
+    pack->add_option("config", pack_config, "TOML config ([packing], [fibres], [hole], [bonding])")
+        ->required()
+        ->check(CLI::ExistingFile);
+    pack->add_option("-o,--output", pack_output, "output HDF5 file")->required();
+    pack->add_option("--seed", pack_seed, "packing seed (overrides packing.seed)");
+    pack->add_option("--set", pack_overrides, "override a config key")->take_all();
+    pack->add_flag("--json", pack_json, "print the quality report as JSON");
+
     auto* validate = app.add_subcommand(
         "validate", "Run the analytic verification cases and compare with their references");
     std::vector<std::string> names;
@@ -171,6 +305,8 @@ int main(int argc, char** argv) {
     try {
         if (*run)
             return run_command(config_path, output, overrides, json, quiet);
+        if (*pack)
+            return pack_command(pack_config, pack_output, pack_overrides, pack_seed, pack_json);
         if (*validate) {
             if (list) {
                 for (const auto& c : cdem::verification_cases())
@@ -193,6 +329,9 @@ int main(int argc, char** argv) {
                       << cdem::config::to_toml(cdem::config::defaults(), true);
             return 0;
         }
+    } catch (const BadInput& e) {
+        std::cerr << "error: " << e.what() << "\n";
+        return exit_bad_input;
     } catch (const std::exception& e) {
         std::cerr << "error: " << e.what() << "\n";
         return 1;

@@ -63,6 +63,12 @@ template <class T>
 Key number(std::string path, T* field, T value, std::string unit, std::string doc, Range range) {
     return {std::move(path), field, value, std::move(unit), std::move(doc), range, {}};
 }
+Key flag(std::string path, bool* field, bool value, std::string doc) {
+    return {std::move(path), field, value, "-", std::move(doc), {}, {}};
+}
+Key text(std::string path, std::string* field, std::string value, std::string doc) {
+    return {std::move(path), field, std::move(value), "-", std::move(doc), {}, {}};
+}
 Key choice(std::string path, std::string* field, std::string value, std::string doc,
            std::vector<std::string> choices) {
     return {std::move(path), field, std::move(value), "-", std::move(doc), {}, std::move(choices)};
@@ -74,8 +80,12 @@ std::vector<Key> declare_keys(RunSettings& s) {
     return {
         // [specimen] -----------------------------------------------------------------------
         choice("specimen.kind", &s.specimen.kind, "triangular_lattice",
-               "specimen builder: a regular triangular lattice of equal disks in contact",
-               {"triangular_lattice"}),
+               "specimen builder: a regular triangular lattice of equal disks in contact, a "
+               "random packing of [packing] (MODEL.md §2), or a packing file",
+               {"triangular_lattice", "packing", "file"}),
+        text("specimen.file", &s.specimen.file, "",
+             "kind = \"file\": the packing file (written by `cdem pack`) to bond and load, "
+             "relative to the working directory"),
         number("specimen.columns", &s.specimen.columns, int64_t{40}, "disks",
                "disks in an even row of the lattice (odd rows hold one fewer)", between(2, 1e6)),
         number("specimen.rows", &s.specimen.rows, int64_t{23}, "rows", "rows of the lattice",
@@ -85,6 +95,67 @@ std::vector<Key> declare_keys(RunSettings& s) {
         number("specimen.thickness", &s.specimen.thickness, 1.0, "m",
                "specimen thickness e; disks are cylinders of this length (MODEL.md §1)",
                above(0.0)),
+        // [packing] ------------------------------------------------------------------------
+        number("packing.disks", &s.packing.disks, int64_t{10000}, "disks",
+               "number of disks N of the Lubachevsky-Stillinger packing", between(2, 1e7)),
+        number("packing.mean_radius", &s.packing.mean_radius, 1e-3, "m",
+               "mean R of the target radius distribution", above(0.0)),
+        number("packing.radius_cov", &s.packing.radius_cov, 0.3, "1",
+               "coefficient of variation of the Gaussian radii (MODEL.md §1)", between(0.0, 0.45)),
+        number("packing.truncation", &s.packing.truncation, 2.0, "sigma",
+               "the Gaussian is truncated at +-truncation standard deviations", between(0.5, 5.0)),
+        flag("packing.correct_cov", &s.packing.correct_cov, false,
+             "widen the Gaussian so that the truncated radii have radius_cov (else the realised "
+             "CoV is lower: 0.26 for 0.3 at 2 sigma)"),
+        number("packing.aspect_ratio", &s.packing.aspect_ratio, 1.0, "1", "box width over height",
+               between(0.01, 100.0)),
+        number("packing.target_compacity", &s.packing.target_compacity, 0.85, "1",
+               "area fraction at which growth stops (the box is sized for it)",
+               open_closed(0.0, 0.9069)),
+        number("packing.growth_rate", &s.packing.growth_rate, 0.01, "R/(R/v)",
+               "growth rate ds/dt of the radius scale, with unit thermal speed; slower packs "
+               "denser before jamming (MODEL.md §2)",
+               open_closed(0.0, 10.0)),
+        number("packing.rescale_every", &s.packing.rescale_every, 10.0, "collisions/disk",
+               "collisions per disk between two velocity rescalings to kT = 1", between(0.1, 1e6)),
+        number("packing.jamming_tolerance", &s.packing.jamming_tolerance, 1e-5, "1",
+               "jammed when the area fraction grows by less than this over a rescaling window",
+               between(0.0, 1.0)),
+        number("packing.max_collisions_per_disk", &s.packing.max_collisions_per_disk, 1e5,
+               "collisions/disk", "bound on the work of one packing", above(0.0)),
+        number("packing.seed", &s.packing.seed, int64_t{1}, "-",
+               "seed of the packing's streams (radii, positions, velocities)", between(0, 9e18)),
+        // [hole] ---------------------------------------------------------------------------
+        number("hole.radius_ratio", &s.hole.radius_ratio, 0.0, "1",
+               "radius of a circular hole over the specimen width (a/W, MODEL.md §8); disks whose "
+               "centres fall in it are removed; 0: no hole",
+               from_below(0.0, 0.5)),
+        number("hole.x", &s.hole.x, 0.5, "1", "hole centre, as a fraction of the width",
+               between(0.0, 1.0)),
+        number("hole.y", &s.hole.y, 0.5, "1", "hole centre, as a fraction of the height",
+               between(0.0, 1.0)),
+        // [fibres] -------------------------------------------------------------------------
+        choice("fibres.arrangement", &s.fibres.arrangement, "none",
+               "fibre layout (MODEL.md §8): none, one centred fibre, random sequential addition, "
+               "square or hexagonal arrays, or the dense/dilute presets (random, their own V_f "
+               "and gaps)",
+               {"none", "single", "random", "square", "hexagonal", "dense", "dilute"}),
+        number("fibres.radius", &s.fibres.radius, 10.0, "mean disk radii", "fibre radius r_f",
+               between(1.0, 1e6)),
+        number("fibres.volume_fraction", &s.fibres.volume_fraction, 0.15, "1",
+               "target fibre area fraction V_f (random, square, hexagonal)", between(0.0, 0.9)),
+        number("fibres.min_gap", &s.fibres.min_gap, 0.2, "fibre radii",
+               "smallest gap between two fibres", at_least(0.0)),
+        number("fibres.edge_gap", &s.fibres.edge_gap, 0.2, "fibre radii",
+               "smallest gap between a fibre and the specimen edge", at_least(0.0)),
+        number("fibres.jitter", &s.fibres.jitter, 0.0, "fibre radii",
+               "random displacement of square/hexagonal array positions", at_least(0.0)),
+        number("fibres.max_attempts", &s.fibres.max_attempts, int64_t{1000000}, "attempts",
+               "placement attempts of random sequential addition before V_f is declared "
+               "unreachable",
+               between(1, 1e10)),
+        number("fibres.seed", &s.fibres.seed, int64_t{1}, "-",
+               "seed of the fibre layout stream, independent of packing.seed", between(0, 9e18)),
         // [material] -----------------------------------------------------------------------
         number("material.density", &s.material.density, 3950.0, "kg/m^3",
                "density rho of the disks (alumina, MODEL.md §5)", above(0.0)),
@@ -99,6 +170,14 @@ std::vector<Key> declare_keys(RunSettings& s) {
                "pairs with gap <= gap_tolerance * mean radius are bonded (MODEL.md §2); "
                "positive, since disks in contact are only in contact to round-off",
                open_closed(0.0, 1.0)),
+        number("bonding.target_coordination", &s.bonding.target_coordination, 4.5, "bonds/disk",
+               "packings: the gap tolerance is chosen so that the mean coordination reaches this "
+               "(MODEL.md §2); 0: use gap_tolerance; lattices always use gap_tolerance",
+               between(0.0, 6.0)),
+        choice("bonding.rattlers", &s.bonding.rattlers, "bond",
+               "disks left with fewer than 2 bonds: bond them to their nearest neighbours, or "
+               "remove them (MODEL.md §2)",
+               {"bond", "remove"}),
         // [solver] -------------------------------------------------------------------------
         number("solver.time_step_safety", &s.solver.time_step_safety, 0.1, "1",
                "c_dt: time step = c_dt * min over bonds of sqrt(m/k_axial), sqrt(J/k_rotation) "
@@ -154,6 +233,8 @@ std::string format_value(const Target& t) {
                 return format_number(*field);
             else if constexpr (std::is_same_v<T, std::int64_t>)
                 return std::to_string(*field);
+            else if constexpr (std::is_same_v<T, bool>)
+                return *field ? "true" : "false";
             else {
                 std::string q = "\"";
                 for (char c : *field) {
@@ -186,6 +267,8 @@ std::string to_toml(const RunSettings& settings, bool with_docs) {
                     out << (c ? ", " : "") << '"' << key.choices[c] << '"';
             } else if (std::holds_alternative<std::string*>(key.target)) {
                 out << "any string";
+            } else if (std::holds_alternative<bool*>(key.target)) {
+                out << "true, false";
             } else {
                 out << key.range.describe(std::holds_alternative<std::int64_t*>(key.target));
             }

@@ -22,8 +22,8 @@ struct Range {
     [[nodiscard]] std::string describe(bool integer = false) const;
 };
 
-using Value = std::variant<double, std::int64_t, std::string>;
-using Target = std::variant<double*, std::int64_t*, std::string*>;
+using Value = std::variant<double, std::int64_t, std::string, bool>;
+using Target = std::variant<double*, std::int64_t*, std::string*, bool*>;
 
 struct Key {
     std::string path; // "solver.local_damping"

@@ -103,6 +103,11 @@ void assign(const Key& key, const toml::node& node, const std::string& at) {
                     fail("= \"" + *v + "\" is not accepted; accepted: " + accepted);
                 }
                 *field = *v;
+            } else if constexpr (std::is_same_v<T, bool>) {
+                const auto v = node.value_exact<bool>();
+                if (!v)
+                    fail("expects a boolean (true or false), got " + describe_node(node));
+                *field = *v;
             } else {
                 double number = 0.0;
                 if (const auto i = node.value_exact<std::int64_t>()) {

@@ -2,8 +2,11 @@ add_library(cdem_core
   boundary.cpp
   bonding.cpp
   lattice.cpp
+  geometry.cpp
+  packing.cpp
+  specimen.cpp
   step.cpp
   uniaxial_tension.cpp
   verification.cpp)
 target_include_directories(cdem_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(cdem_core PUBLIC cdem_flags)
+target_link_libraries(cdem_core PUBLIC cdem_flags Boost::headers)

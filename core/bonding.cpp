@@ -96,6 +96,7 @@ void add_beams(const Particles& p, const std::vector<Pair>& pairs, const BeamMat
         bonds.second_moment.push_back(section.second_moment);
         bonds.modulus.push_back(material.modulus);
         bonds.state.push_back(BondState::intact);
+        bonds.family.push_back(family_of(p.phase[i], p.phase[j]));
     }
 }
 

@@ -24,7 +24,12 @@ struct BeamMaterial {
     double radius_ratio; // r̃_μ
 };
 
-// Appends one intact beam per pair: L0 the current centre distance, α0 the current chord
+inline BondFamily family_of(Phase a, Phase b) {
+    if (a != b) return BondFamily::interface;
+    return a == Phase::fibre ? BondFamily::fibre : BondFamily::matrix;
+}
+
+// Appends one intact beam per pair (family from the phases of its disks): L0 the current centre distance, α0 the current chord
 // direction, φ0 the current rotations, section per MODEL.md §3.
 void add_beams(const Particles& p, const std::vector<Pair>& pairs, const BeamMaterial& material,
                Bonds& bonds);

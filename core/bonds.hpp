@@ -11,6 +11,9 @@ namespace cdem {
 
 enum class BondState : std::uint8_t { intact = 0, broken = 1 };
 
+// Which phases a bond joins: its family decides its law (beam, interface damage).
+enum class BondFamily : std::uint8_t { matrix = 0, fibre = 1, interface = 2 };
+
 struct Bonds {
     std::vector<std::int32_t> i, j; // endpoints, i < j
     // rest state at creation (MODEL.md §3)
@@ -22,6 +25,7 @@ struct Bonds {
     std::vector<double> second_moment; // I = π r_μ⁴/4 [m⁴]
     std::vector<double> modulus;       // E_μ [Pa]
     std::vector<BondState> state;
+    std::vector<BondFamily> family;
 
     [[nodiscard]] std::size_t size() const { return i.size(); }
 };

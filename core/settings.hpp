@@ -8,7 +8,8 @@
 namespace cdem {
 
 struct SpecimenSettings {
-    std::string kind;     // "triangular_lattice" (random packings come with the packing module)
+    std::string kind;     // "triangular_lattice", "packing" or "file"
+    std::string file;     // kind "file": a packing written by `cdem pack`
     std::int64_t columns; // disks in an even row
     std::int64_t rows;
     double disk_radius; // [m]
@@ -21,8 +22,43 @@ struct MaterialSettings {
     double beam_radius_ratio; // r̃_μ [-], MODEL.md §3
 };
 
+// Lubachevsky–Stillinger packing (MODEL.md §2), in reduced units where R̄ = 1 and kT = 1.
+struct PackingSettings {
+    std::int64_t disks;             // N
+    double mean_radius;             // R̄ [m]: mean of the target radius distribution
+    double radius_cov;              // target coefficient of variation of the radii
+    double truncation;              // the normal is truncated at ±truncation σ
+    bool correct_cov;               // widen σ so that the truncated distribution has radius_cov
+    double aspect_ratio;            // box width / height
+    double target_compacity;        // φ at s = 1
+    double growth_rate;             // ds/dt, with a thermal speed of one R̄ per unit time
+    double rescale_every;           // collisions per disk between two velocity rescalings
+    double jamming_tolerance;       // jammed when φ grows by less than this fraction over a
+                                    // window of rescale_every collisions per disk
+    double max_collisions_per_disk; // a bound on the work whatever happens
+    std::int64_t seed;
+};
+
+struct HoleSettings {
+    double radius_ratio; // hole radius over specimen width (a/W, MODEL.md §8); 0: no hole
+    double x, y;         // centre, as fractions of width and height
+};
+
+struct FibreSettings {
+    std::string arrangement; // "none", "single", "random", "square", "hexagonal", "dense", "dilute"
+    double radius;           // r_f in mean disk radii
+    double volume_fraction;  // target V_f
+    double min_gap;          // between fibres, in fibre radii
+    double edge_gap;         // to the specimen edge, in fibre radii
+    double jitter;           // square/hexagonal arrays, in fibre radii
+    std::int64_t max_attempts; // random sequential addition
+    std::int64_t seed;         // the fibre_layout stream's own seed, independent of the packing
+};
+
 struct BondingSettings {
-    double gap_tolerance; // ε: pairs with gap ≤ ε R̄ are bonded, MODEL.md §2
+    double gap_tolerance;       // ε: pairs with gap ≤ ε R̄ are bonded, MODEL.md §2
+    double target_coordination; // > 0: ε is chosen to reach it instead (packings)
+    std::string rattlers;       // disks with < 2 bonds: "bond" to nearest neighbours or "remove"
 };
 
 struct Damping {
@@ -52,6 +88,9 @@ struct LoadingSettings {
 // `cdem config --defaults` prints.
 struct RunSettings {
     SpecimenSettings specimen;
+    PackingSettings packing;
+    HoleSettings hole;
+    FibreSettings fibres;
     MaterialSettings material;
     BondingSettings bonding;
     SolverSettings solver;

@@ -1,7 +1,7 @@
 #include "uniaxial_tension.hpp"
 
 #include "bonding.hpp"
-#include "lattice.hpp"
+#include "specimen.hpp"
 #include "step.hpp"
 
 #include <algorithm>
@@ -34,12 +34,14 @@ double unbalanced_force_ratio(const Model& m, const BoundarySet& set) {
 }
 
 Model build_tension_model(const RunSettings& s) {
+    return build_tension_model(s, build_specimen(s));
+}
+
+Model build_tension_model(const RunSettings& s, Specimen specimen) {
     Model m;
-    m.particles = triangular_lattice({s.specimen.columns, s.specimen.rows, s.specimen.disk_radius,
-                                      s.material.density, s.specimen.thickness});
+    m.particles = std::move(specimen.particles);
+    m.bonds = std::move(specimen.bonds);
     const double r_mean = mean_radius(m.particles);
-    add_beams(m.particles, close_pairs(m.particles, s.bonding.gap_tolerance * r_mean),
-              {s.material.beam_modulus, s.material.beam_radius_ratio}, m.bonds);
 
     const double depth = s.boundary.depth * 2.0 * r_mean;
     const Bounds box = specimen_bounds(m.particles);
@@ -68,8 +70,13 @@ Model build_tension_model(const RunSettings& s) {
 }
 
 TensionResult run_uniaxial_tension(const RunSettings& s, const Progress& progress) {
+    return run_uniaxial_tension(s, build_specimen(s), progress);
+}
+
+TensionResult run_uniaxial_tension(const RunSettings& s, Specimen specimen,
+                                   const Progress& progress) {
     TensionResult out;
-    Model m = build_tension_model(s);
+    Model m = build_tension_model(s, std::move(specimen));
     const Bounds box = specimen_bounds(m.particles);
     out.width = box.xmax - box.xmin;
     out.height = box.ymax - box.ymin;

@@ -6,6 +6,7 @@
 
 #include "model.hpp"
 #include "settings.hpp"
+#include "specimen.hpp"
 
 #include <cstdint>
 #include <functional>
@@ -49,8 +50,12 @@ double unbalanced_force_ratio(const Model& m, const BoundarySet& set);
 
 using Progress = std::function<void(std::int64_t done, std::int64_t total)>;
 
-// Builds the specimen of `s`, bonds it, and runs the protocol. Pure: same settings, same bytes.
+// Builds the specimen of `s` (build_specimen), or takes a given one, and runs the protocol.
+// Pure: same settings (and specimen), same bytes.
 Model build_tension_model(const RunSettings& s);
+Model build_tension_model(const RunSettings& s, Specimen specimen);
 TensionResult run_uniaxial_tension(const RunSettings& s, const Progress& progress = {});
+TensionResult run_uniaxial_tension(const RunSettings& s, Specimen specimen,
+                                   const Progress& progress = {});
 
 } // namespace cdem

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "core/uniaxial_tension.hpp"
+#include "particles_h5.hpp"
 
 #include <filesystem>
 #include <string>
@@ -15,8 +16,5 @@ namespace cdem::io {
 // (and removes the temporary).
 void write_run_file(const std::filesystem::path& path, const std::string& resolved_toml,
                     const TensionResult& result);
-
-// The XDMF companion (`path` with extension .xdmf) pointing at the H5MD datasets.
-std::filesystem::path xdmf_path(const std::filesystem::path& h5_path);
 
 } // namespace cdem::io

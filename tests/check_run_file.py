@@ -23,11 +23,11 @@ def main():
         assert int(f.attrs["cdem_schema_version"]) == 1
         assert list(f["h5md"].attrs["version"]) == [1, 1]
         assert "name" in f["h5md/author"].attrs and "version" in f["h5md/creator"].attrs
-        position = f["particles/specimen/position"]
-        n = f["particles/specimen/radius"].shape[0]
+        position = f["particles/all/position"]
+        n = f["particles/all/radius"].shape[0]
         assert position["value"].shape == (2, n, 2), position["value"].shape
         assert position["step"].shape == (2,) and position["time"].shape == (2,)
-        assert f["particles/specimen/box"].attrs["dimension"][0] == 2
+        assert f["particles/all/box"].attrs["dimension"][0] == 2
         curve = f["curve"]
         assert curve["stress"].attrs["unit"] == "Pa"
         assert curve["stress"].shape == curve["strain"].shape == curve["step"].shape

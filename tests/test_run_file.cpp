@@ -96,7 +96,7 @@ TEST_F(RunFile, ParticlesFollowH5md) {
     EXPECT_GT(H5Lexists(file.id(), "/h5md/author", H5P_DEFAULT), 0);
     EXPECT_GT(H5Lexists(file.id(), "/h5md/creator", H5P_DEFAULT), 0);
     const cdem::h5::Handle position(
-        H5Gopen2(file.id(), "/particles/specimen/position", H5P_DEFAULT), H5Gclose, "open");
+        H5Gopen2(file.id(), "/particles/all/position", H5P_DEFAULT), H5Gclose, "open");
     const auto value = cdem::h5::read_doubles(position.id(), "value");
     const auto& p = result_->final_state.particles;
     ASSERT_EQ(value.size(), 2 * 2 * p.size()); // [frame, particle, xy]
