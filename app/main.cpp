@@ -201,7 +201,7 @@ int pack_command(const std::string& config_path, const std::string& output,
 }
 
 int validate_command(const std::vector<std::string>& names, bool json) {
-    const auto& cases = cdem::verification_cases();
+    const auto cases = cdem::verification_cases(cdem::config::defaults());
     std::vector<const cdem::VerificationCase*> chosen;
     for (const auto& n : names) {
         const auto it =
@@ -221,19 +221,23 @@ int validate_command(const std::vector<std::string>& names, bool json) {
     bool all_pass = true;
     std::ostringstream js;
     js << "[";
-    for (std::size_t k = 0; k < chosen.size(); ++k) {
-        const auto r = chosen[k]->run();
-        all_pass = all_pass && r.pass;
-        if (json) {
-            js << (k ? ", " : "") << "{\"name\": \"" << r.name << "\", \"quantity\": \""
-               << r.quantity << "\", \"measured\": " << json_number(r.measured)
-               << ", \"reference\": " << json_number(r.reference)
-               << ", \"tolerance\": " << json_number(r.tolerance)
-               << ", \"pass\": " << (r.pass ? "true" : "false") << "}";
-        } else {
-            std::printf("%-18s %s  measured %.9g  reference %.9g  tolerance %.3g  %s\n",
-                        r.name.c_str(), r.quantity.c_str(), r.measured, r.reference, r.tolerance,
-                        r.pass ? "PASS" : "FAIL");
+    bool first = true;
+    for (const auto* c : chosen) {
+        for (const auto& r : c->run()) {
+            all_pass = all_pass && r.pass;
+            if (json) {
+                js << (first ? "" : ", ") << "{\"name\": \"" << r.name << "\", \"quantity\": \""
+                   << r.quantity << "\", \"measured\": " << json_number(r.measured)
+                   << ", \"reference\": " << json_number(r.reference)
+                   << ", \"tolerance\": " << json_number(r.tolerance)
+                   << ", \"pass\": " << (r.pass ? "true" : "false") << "}";
+                first = false;
+            } else {
+                std::printf("%-26s %-30s measured %-14.9g reference %-10.6g tolerance %-8.3g %s\n",
+                            r.name.c_str(), r.quantity.c_str(), r.measured, r.reference,
+                            r.tolerance, r.pass ? "PASS" : "FAIL");
+                std::fflush(stdout);
+            }
         }
     }
     if (json)
@@ -309,7 +313,7 @@ int main(int argc, char** argv) {
             return pack_command(pack_config, pack_output, pack_overrides, pack_seed, pack_json);
         if (*validate) {
             if (list) {
-                for (const auto& c : cdem::verification_cases())
+                for (const auto& c : cdem::verification_cases(cdem::config::defaults()))
                     std::printf("%-18s %s\n", c.name.c_str(), c.description.c_str());
                 return 0;
             }

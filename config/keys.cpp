@@ -118,7 +118,7 @@ std::vector<Key> declare_keys(RunSettings& s) {
                open_closed(0.0, 10.0)),
         number("packing.rescale_every", &s.packing.rescale_every, 10.0, "collisions/disk",
                "collisions per disk between two velocity rescalings to kT = 1", between(0.1, 1e6)),
-        number("packing.jamming_tolerance", &s.packing.jamming_tolerance, 1e-5, "1",
+        number("packing.jamming_tolerance", &s.packing.jamming_tolerance, 1e-4, "1",
                "jammed when the area fraction grows by less than this over a rescaling window",
                between(0.0, 1.0)),
         number("packing.max_collisions_per_disk", &s.packing.max_collisions_per_disk, 1e5,

@@ -108,13 +108,20 @@ std::vector<Pair> choose_bonds(Particles& p, const BondingSettings& s, BondingRe
     report = {s.gap_tolerance, 0, 0, 0};
     const double r_mean = mean_radius(p);
     const bool by_coordination = s.target_coordination > 0.0;
-    // Candidates: every pair within half a mean radius (a jammed packing's neighbours are far
-    // closer), or within ε when ε is given.
-    const double reach = by_coordination ? 0.5 : s.gap_tolerance;
+    const std::size_t n = p.size();
+    const auto target = static_cast<std::size_t>(
+        std::llround(s.target_coordination * static_cast<double>(n) / 2.0));
+    // Candidates: pairs within ε when ε is given; for a target coordination, pairs within half a
+    // mean radius (a jammed packing's neighbours are far closer), widened until there are enough.
     std::vector<Candidate> sorted;
-    for (const auto& [i, j] : close_pairs(p, reach * r_mean)) {
-        const double d = std::hypot(p.x[j] - p.x[i], p.y[j] - p.y[i]);
-        sorted.push_back({(d - p.radius[i] - p.radius[j]) / r_mean, i, j});
+    for (double reach = by_coordination ? 0.5 : s.gap_tolerance;; reach *= 2.0) {
+        sorted.clear();
+        for (const auto& [i, j] : close_pairs(p, reach * r_mean)) {
+            const double d = std::hypot(p.x[j] - p.x[i], p.y[j] - p.y[i]);
+            sorted.push_back({(d - p.radius[i] - p.radius[j]) / r_mean, i, j});
+        }
+        if (!by_coordination || sorted.size() >= target || reach > 4.0)
+            break;
     }
     std::sort(sorted.begin(), sorted.end(), [](const Candidate& a, const Candidate& b) {
         if (a.gap != b.gap)
@@ -122,19 +129,20 @@ std::vector<Pair> choose_bonds(Particles& p, const BondingSettings& s, BondingRe
         return a.i != b.i ? a.i < b.i : a.j < b.j;
     });
     const bool bond_rattlers = s.rattlers == "bond";
-    const std::size_t n = p.size();
     std::vector<Pair> pairs;
     if (by_coordination) {
-        // Rattler bonds raise the coordination: take them off the count and select again, so
-        // the mean lands on the target (two passes settle it to a few bonds).
-        auto count = static_cast<std::size_t>(std::llround(s.target_coordination * n / 2.0));
-        const std::size_t target = count;
-        for (int pass = 0; pass < 3; ++pass) {
-            pairs = select(sorted, count, n, bond_rattlers, report);
-            if (pairs.size() <= target || count == 0)
-                break;
-            count -= std::min(count, pairs.size() - target);
+        // Rattler bonds come on top of the closest `count` pairs, so the total is not `count`:
+        // bisect for the largest count whose total stays within the target (the total grows with
+        // the count, up to the odd rattler bond).
+        std::size_t low = 0, high = std::min(target, sorted.size());
+        while (low < high) {
+            const std::size_t mid = (low + high + 1) / 2;
+            if (select(sorted, mid, n, bond_rattlers, report).size() <= target)
+                low = mid;
+            else
+                high = mid - 1;
         }
+        pairs = select(sorted, low, n, bond_rattlers, report);
     } else {
         pairs = select(sorted, sorted.size(), n, bond_rattlers, report);
         report.gap_tolerance = s.gap_tolerance;
@@ -217,17 +225,21 @@ SpecimenQuality specimen_quality(const Specimen& sp) {
     SpecimenQuality q{};
     q.disks = static_cast<std::int64_t>(p.size());
     q.bonds = static_cast<std::int64_t>(b.size());
-    double area = 0.0, sum = 0.0, sum2 = 0.0;
+    // Two passes for the spread: sum of squares minus square of sums cancels catastrophically
+    // for nearly equal radii (a lattice's CoV would come out 1e-7 instead of 0).
+    double area = 0.0, sum = 0.0;
     for (double r : p.radius)
-        area += std::numbers::pi * r * r, sum += r, sum2 += r * r;
+        area += std::numbers::pi * r * r, sum += r;
     double solid = sp.box.width() * sp.box.height();
     for (const auto& h : sp.holes)
         solid -= std::numbers::pi * h.radius * h.radius;
     q.compacity = area / solid;
     const double n = static_cast<double>(std::max<std::size_t>(p.size(), 1));
     q.radius_mean = sum / n;
-    q.radius_cov =
-        std::sqrt(std::max(sum2 / n - q.radius_mean * q.radius_mean, 0.0)) / q.radius_mean;
+    double squares = 0.0;
+    for (double r : p.radius)
+        squares += (r - q.radius_mean) * (r - q.radius_mean);
+    q.radius_cov = std::sqrt(squares / n) / q.radius_mean;
     q.coordination_mean = 2.0 * static_cast<double>(b.size()) / n;
     std::vector<Pair> pairs;
     for (std::size_t k = 0; k < b.size(); ++k)

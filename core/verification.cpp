@@ -1,6 +1,7 @@
 #include "verification.hpp"
 
 #include "bonding.hpp"
+#include "specimen.hpp"
 #include "step.hpp"
 
 #include <cmath>
@@ -98,14 +99,35 @@ VerificationResult verify_two_disk_energy() {
     return judged("two_disk_energy", "relative energy drift [-]", drift, 0.0, 1e-6);
 }
 
-const std::vector<VerificationCase>& verification_cases() {
-    static const std::vector<VerificationCase> cases = {
-        {"cantilever", "clamped chain of 11 disks under a tip force vs F L^3/(3 E I)",
-         verify_cantilever},
-        {"two_disk_energy", "undamped two-disk bond, 1e4 velocity-Verlet steps, energy drift",
-         verify_two_disk_energy},
+std::vector<VerificationResult> verify_packing(const RunSettings& defaults) {
+    RunSettings s = defaults;
+    s.specimen.kind = "packing";
+    s.packing.disks = 4000; // CI-sized: 3 s; compacity rises with N (walls), 0.843 at 10⁴
+    const Specimen specimen = build_specimen(s);
+    const SpecimenQuality q = specimen_quality(specimen);
+    return {
+        judged("packing.compacity", "area fraction [-]", q.compacity, 0.85, 0.01 / 0.85),
+        judged("packing.coordination", "mean bonds per disk [-]", q.coordination_mean, 4.5,
+               0.2 / 4.5),
+        judged("packing.fabric_anisotropy", "F1 - F2 [-]", q.fabric_anisotropy, 0.0, 0.03),
+        judged("packing.max_overlap", "largest overlap [mean radii]", q.max_overlap, 0.0, 1e-9),
     };
-    return cases;
+}
+
+std::vector<VerificationCase> verification_cases(const RunSettings& defaults) {
+    auto one = [](VerificationResult (*f)()) {
+        return [f] { return std::vector<VerificationResult>{f()}; };
+    };
+    return {
+        {"cantilever", "clamped chain of 11 disks under a tip force vs F L^3/(3 E I)",
+         one(verify_cantilever)},
+        {"two_disk_energy", "undamped two-disk bond, 1e4 velocity-Verlet steps, energy drift",
+         one(verify_two_disk_energy)},
+        {"packing",
+         "4000-disk Lubachevsky-Stillinger packing: compacity, coordination, fabric, "
+         "overlap",
+         [defaults] { return verify_packing(defaults); }},
+    };
 }
 
 } // namespace cdem

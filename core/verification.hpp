@@ -2,6 +2,9 @@
 // is a pure function returning the measured value, the reference, and the tolerance it is held to.
 #pragma once
 
+#include "settings.hpp"
+
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -29,11 +32,18 @@ VerificationResult verify_cantilever();
 // tolerance 1e-6.
 VerificationResult verify_two_disk_energy();
 
+// The default packing's targets (issue "Packings"; MODEL.md §1, §2) on a CI-sized seeded
+// packing of 4000 disks at the default settings: compacity 0.85 ± 0.01, mean coordination
+// 4.5 ± 0.2, fabric anisotropy ≤ 0.03, largest overlap ≤ 1e-9 R̄. One result per target.
+// `defaults`: the settings every key's default gives (config::defaults(); core cannot see them).
+std::vector<VerificationResult> verify_packing(const RunSettings& defaults);
+
+// A case runs one check (most) or several sharing one expensive set-up (packing).
 struct VerificationCase {
     std::string name;
     std::string description;
-    std::function<VerificationResult()> run;
+    std::function<std::vector<VerificationResult>()> run;
 };
-const std::vector<VerificationCase>& verification_cases();
+std::vector<VerificationCase> verification_cases(const RunSettings& defaults);
 
 } // namespace cdem

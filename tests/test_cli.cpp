@@ -151,4 +151,82 @@ TEST_F(Cli, ConfigDefaultsIsAValidConfigWithEveryKey) {
     }
 }
 
+const std::string small_pack = " --set packing.disks=300 --set packing.growth_rate=0.05";
+
+TEST_F(Cli, PackPrintsTheQualityReportAsJsonWithEveryKey) {
+    const auto cfg = file("pack.toml", "[fibres]\narrangement = \"single\"\nradius = 4.0\n");
+    const fs::path out = dir_ / "packing.h5";
+    const auto r =
+        run("pack " + cfg.string() + " -o " + out.string() + small_pack + " --json --seed 3");
+    ASSERT_EQ(r.status, 0) << r.output;
+    for (const char* key :
+         {"n_particles", "compacity", "coordination_mean", "radius_mean", "radius_cov",
+          "fabric_anisotropy", "n_rattlers", "max_overlap", "fibre_fraction", "n_fibres", "seed"})
+        EXPECT_CONTAINS(r.output, std::string("\"") + key + "\": ");
+    EXPECT_CONTAINS(r.output, "\"seed\": 3");
+    EXPECT_CONTAINS(r.output, "\"n_fibres\": 1");
+    EXPECT_TRUE(fs::exists(out));
+    EXPECT_TRUE(fs::exists(dir_ / "packing.xdmf"));
+    if (fs::exists("/usr/bin/h5dump")) {
+        const int status = std::system(("/usr/bin/h5dump " + out.string() + " >/dev/null").c_str());
+        EXPECT_EQ(status, 0) << "h5dump cannot read the packing file";
+    }
+}
+
+TEST_F(Cli, PackIsDeterministicAndTheSeedChangesIt) {
+    const auto cfg = file("pack.toml", "");
+    auto bytes = [&](const std::string& name, int seed) {
+        const fs::path out = dir_ / name;
+        const auto r = run("pack " + cfg.string() + " -o " + out.string() + small_pack +
+                           " --seed " + std::to_string(seed));
+        EXPECT_EQ(r.status, 0) << r.output;
+        std::ifstream in(out, std::ios::binary);
+        return std::string(std::istreambuf_iterator<char>(in), {});
+    };
+    const auto a = bytes("a.h5", 5), b = bytes("b.h5", 5), c = bytes("c.h5", 6);
+    EXPECT_FALSE(a.empty());
+    EXPECT_EQ(a, b);
+    EXPECT_NE(a, c);
+}
+
+TEST_F(Cli, RunStartsFromAPackingFile) {
+    const auto cfg = file("pack.toml", "");
+    const fs::path packing = dir_ / "packing.h5";
+    ASSERT_EQ(run("pack " + cfg.string() + " -o " + packing.string() + small_pack).status, 0);
+    const auto run_cfg =
+        file("run.toml", "[specimen]\nkind = \"file\"\nfile = \"" + packing.string() +
+                             "\"\n[loading]\nsteps = 500\n"
+                             "relax_steps = 500\n");
+    const auto r = run("run " + run_cfg.string() + " -o " + (dir_ / "run.h5").string() + " --json");
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_CONTAINS(r.output, "\"disks\": 300");
+}
+
+TEST_F(Cli, BadPackingFilesAreExitTwoAndNamed) {
+    const auto not_h5 = file("not.h5", "plain text\n");
+    const fs::path other = dir_ / "run.h5";
+    ASSERT_EQ(run("run " + file("ok.toml", "").string() + " -o " + other.string() + small).status,
+              0);
+    const std::pair<std::string, std::string> cases[] = {
+        {(dir_ / "missing.h5").string(), "no such file"},
+        {not_h5.string(), "not an HDF5 file"},
+        {other.string(), "schema 'cdem.run', expected 'cdem.packing'"},
+    };
+    for (const auto& [path, message] : cases) {
+        const auto cfg = file("bad.toml", "[specimen]\nkind = \"file\"\nfile = \"" + path + "\"\n");
+        const auto r = run("run " + cfg.string() + " -o " + (dir_ / "x.h5").string());
+        EXPECT_EQ(r.status, 2) << path;
+        EXPECT_CONTAINS(r.output, "specimen.file: " + path + ": " + message);
+    }
+}
+
+TEST_F(Cli, UnreachableFibreFractionIsExitTwo) {
+    const auto cfg = file("f.toml", "[fibres]\narrangement = \"random\"\nradius = 3.0\n"
+                                    "volume_fraction = 0.85\n");
+    const auto r = run("pack " + cfg.string() + " -o " + (dir_ / "p.h5").string() + small_pack);
+    EXPECT_EQ(r.status, 2) << r.output;
+    EXPECT_CONTAINS(r.output, "[fibres]");
+    EXPECT_FALSE(fs::exists(dir_ / "p.h5"));
+}
+
 } // namespace

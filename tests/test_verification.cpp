@@ -1,5 +1,6 @@
 // The analytic verification cases of `cdem validate` (core/verification.cpp), run as tests: the
 // command and the suite call the same code, so what users see verified is what CI checks.
+#include "config/keys.hpp"
 #include "core/verification.hpp"
 
 #include <gtest/gtest.h>
@@ -9,17 +10,17 @@
 
 namespace {
 
-const cdem::VerificationCase& find_case(const std::string& name) {
-    const auto& cases = cdem::verification_cases();
+std::vector<cdem::VerificationResult> run_case(const std::string& name) {
+    const auto cases = cdem::verification_cases(cdem::config::defaults());
     const auto it =
         std::find_if(cases.begin(), cases.end(), [&](auto& c) { return c.name == name; });
     if (it == cases.end())
         throw std::runtime_error("no verification case " + name);
-    return *it;
+    return it->run();
 }
 
 TEST(Verification, CantileverTipDeflectionMatchesEulerBernoulli) {
-    const auto r = find_case("cantilever").run();
+    const auto r = run_case("cantilever").at(0);
     std::cout << "tip deflection " << r.measured << " vs F L^3/(3EI) = " << r.reference << "\n";
     EXPECT_TRUE(r.pass);
     EXPECT_LE(std::abs(r.measured - r.reference) / r.reference, 5e-3);
@@ -27,22 +28,36 @@ TEST(Verification, CantileverTipDeflectionMatchesEulerBernoulli) {
 }
 
 TEST(Verification, TwoDiskEnergyDoesNotDrift) {
-    const auto r = find_case("two_disk_energy").run();
+    const auto r = run_case("two_disk_energy").at(0);
     std::cout << "relative energy drift over 1e4 steps " << r.measured << "\n";
     EXPECT_TRUE(r.pass);
     EXPECT_LT(r.measured, 1e-6);
 }
 
-TEST(Verification, EveryCaseHasAUniqueNameAndAFiniteResult) {
-    const auto& cases = cdem::verification_cases();
+// The packing targets at the defaults, on the CI-sized packing `cdem validate packing` builds.
+TEST(Verification, PackingMeetsItsTargets) {
+    const auto results = run_case("packing");
+    ASSERT_EQ(results.size(), 4u);
+    for (const auto& r : results) {
+        std::cout << r.name << ": " << r.measured << " (reference " << r.reference << ", tolerance "
+                  << r.tolerance << ")\n";
+        EXPECT_TRUE(r.pass) << r.name;
+    }
+}
+
+TEST(Verification, EveryCaseHasAUniqueNameAndFiniteResults) {
+    const auto cases = cdem::verification_cases(cdem::config::defaults());
     for (std::size_t a = 0; a < cases.size(); ++a)
         for (std::size_t b = a + 1; b < cases.size(); ++b)
             EXPECT_NE(cases[a].name, cases[b].name);
     for (const auto& c : cases) {
-        const auto r = c.run();
-        EXPECT_EQ(r.name, c.name);
-        EXPECT_TRUE(std::isfinite(r.measured)) << c.name;
-        EXPECT_GT(r.tolerance, 0.0) << c.name;
+        if (c.name == "packing")
+            continue; // run above; a few seconds
+        for (const auto& r : c.run()) {
+            EXPECT_EQ(r.name.rfind(c.name, 0), 0u) << r.name << " of " << c.name;
+            EXPECT_TRUE(std::isfinite(r.measured)) << r.name;
+            EXPECT_GT(r.tolerance, 0.0) << r.name;
+        }
     }
 }
 
