@@ -1,5 +1,7 @@
 #include "h5.hpp"
 
+#include <algorithm>
+
 namespace cdem::h5 {
 
 namespace {
@@ -34,6 +36,14 @@ void write_array(hid_t parent, const std::string& name, const T* data,
     Handle space(H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr), H5Sclose,
                  "create the dataspace of " + name);
     const Handle properties = untimed(H5P_DATASET_CREATE);
+    // Every non-empty dataset is one chunk with a Fletcher-32 checksum, so that a corrupted file
+    // fails on read instead of handing back damaged numbers (HDF5 checks no raw data otherwise).
+    const bool empty = std::any_of(shape.begin(), shape.end(), [](hsize_t d) { return d == 0; });
+    if (!empty) {
+        checked_status(H5Pset_chunk(properties.id(), static_cast<int>(shape.size()), shape.data()),
+                       "chunk dataset " + name);
+        checked_status(H5Pset_fletcher32(properties.id()), "checksum dataset " + name);
+    }
     Handle set(H5Dcreate2(parent, name.c_str(), type, space.id(), H5P_DEFAULT, properties.id(),
                           H5P_DEFAULT),
                H5Dclose, "create dataset " + name);

@@ -88,10 +88,13 @@ namespace {
 std::vector<double> read_checked(const std::string& file, hid_t parent, const std::string& name,
                                  std::size_t expected) {
     std::vector<double> v;
+    if (H5Lexists(parent, name.c_str(), H5P_DEFAULT) <= 0)
+        throw FileError(file + ": missing dataset " + name + " (is this a cdem packing file?)");
     try {
         v = h5::read_doubles(parent, name);
     } catch (const h5::H5Error&) {
-        throw FileError(file + ": missing dataset " + name + " (is this a cdem packing file?)");
+        throw FileError(file + ": dataset " + name +
+                        " cannot be read: checksum or structure damaged (corrupted file?)");
     }
     if (expected && v.size() != expected)
         throw FileError(file + ": dataset " + name + " has " + std::to_string(v.size()) +
