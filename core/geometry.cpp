@@ -230,9 +230,10 @@ std::vector<Circle> random_layout(const FibreLayoutSettings& s, const Box& box,
             throw LayoutError(
                 describe(s, box) + ": random sequential addition placed " +
                 std::to_string(circles.size()) + " of " + std::to_string(target) +
-                " fibres (reached V_f = " + num(reached) + ", target V_f = " +
-                num(s.volume_fraction) + ") in max_attempts = " + std::to_string(s.max_attempts) +
-                " attempts. It saturates near an area fraction of " + num(rsa_jamming_fraction) +
+                " fibres (reached V_f = " + num(reached) +
+                ", target V_f = " + num(s.volume_fraction) + ") in " + std::to_string(attempts) +
+                " attempts (max_attempts = " + std::to_string(s.max_attempts) +
+                "). It saturates near an area fraction of " + num(rsa_jamming_fraction) +
                 " of disks of effective radius r + min_gap/2; this target asks for " +
                 num(target_effective) +
                 ". Lower volume_fraction or min_gap, raise max_attempts, or use arrangement "
@@ -523,29 +524,12 @@ void assign_fibre_phase(Particles& p, const std::vector<Circle>& fibres) {
         p.phase[k] = index.any_contains(p.x[k], p.y[k]) ? Phase::fibre : Phase::matrix;
 }
 
-// Every field of Particles is copied below: a new field must be added there too.
-static_assert(sizeof(Particles) == 17 * sizeof(std::vector<double>),
-              "Particles changed: copy the new field in remove_disks_in_holes (core/geometry.cpp)");
-
 Particles remove_disks_in_holes(const Particles& p, const std::vector<Circle>& holes) {
     const CircleIndex index(holes);
-    Particles out;
-    using Field = std::pair<std::vector<double>*, const std::vector<double>*>;
-    const Field fields[] = {
-        {&out.x, &p.x},           {&out.y, &p.y},       {&out.phi, &p.phi},
-        {&out.vx, &p.vx},         {&out.vy, &p.vy},     {&out.omega, &p.omega},
-        {&out.fx, &p.fx},         {&out.fy, &p.fy},     {&out.torque, &p.torque},
-        {&out.x0, &p.x0},         {&out.y0, &p.y0},     {&out.phi0, &p.phi0},
-        {&out.radius, &p.radius}, {&out.mass, &p.mass}, {&out.inertia, &p.inertia}};
-    for (std::size_t k = 0; k < p.size(); ++k) {
-        if (index.any_contains(p.x[k], p.y[k]))
-            continue;
-        for (const auto& [to, from] : fields)
-            to->push_back((*from)[k]);
-        out.phase.push_back(p.phase[k]);
-        out.held.push_back(p.held[k]);
-    }
-    return out;
+    std::vector<char> keep(p.size());
+    for (std::size_t k = 0; k < p.size(); ++k)
+        keep[k] = !index.any_contains(p.x[k], p.y[k]);
+    return p.subset(keep);
 }
 
 PhaseReport phase_report(const Particles& p, const std::vector<Circle>& fibres) {

@@ -53,6 +53,7 @@ FibreLayoutSettings fibre_preset(std::string_view name, double fibre_radius);
 // The requested layout cannot be built (geometrically impossible, or random sequential addition
 // ran out of attempts). The message names the numbers and what to change.
 class LayoutError : public std::runtime_error {
+  public:
     using std::runtime_error::runtime_error;
 };
 

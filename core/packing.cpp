@@ -95,6 +95,13 @@ class System {
         for (std::int32_t i = 0; i < static_cast<std::int32_t>(size()); ++i) {
             Disk& di = d_[i];
             const double ri = s0_ * di.r;
+            // An empty range would make Boost's uniform_real_distribution loop forever.
+            if (!(width_ > 2.0 * ri && height_ > 2.0 * ri))
+                throw std::invalid_argument(
+                    "packing: the box (" + std::to_string(width_) + " x " +
+                    std::to_string(height_) +
+                    " mean radii) is narrower than a disk; raise packing.disks or bring "
+                    "packing.aspect_ratio closer to 1");
             boost::random::uniform_real_distribution<double> ux(ri, width_ - ri),
                 uy(ri, height_ - ri);
             constexpr int max_attempts = 100000;

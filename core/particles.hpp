@@ -36,6 +36,24 @@ struct Particles {
 
     [[nodiscard]] std::size_t size() const { return x.size(); }
 
+    // The disks k with keep[k], in order, renumbered densely: every per-disk array is copied, so
+    // a new field of the store is added here once (and in add()).
+    [[nodiscard]] Particles subset(const std::vector<char>& keep) const {
+        Particles out;
+        auto copy = [&](auto& to, const auto& from) {
+            for (std::size_t k = 0; k < from.size(); ++k)
+                if (keep[k])
+                    to.push_back(from[k]);
+        };
+        copy(out.x, x), copy(out.y, y), copy(out.phi, phi);
+        copy(out.vx, vx), copy(out.vy, vy), copy(out.omega, omega);
+        copy(out.fx, fx), copy(out.fy, fy), copy(out.torque, torque);
+        copy(out.x0, x0), copy(out.y0, y0), copy(out.phi0, phi0);
+        copy(out.radius, radius), copy(out.mass, mass), copy(out.inertia, inertia);
+        copy(out.phase, phase), copy(out.held, held);
+        return out;
+    }
+
     // Appends a disk at rest and returns its id. MODEL.md §1: m = ρ π R² e, J = ½ m R².
     std::int32_t add(double cx, double cy, double r, double density, double thickness,
                      Phase p = Phase::matrix) {

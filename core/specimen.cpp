@@ -72,29 +72,11 @@ std::vector<Pair> remove_rattlers(Particles& p, std::vector<Pair> pairs, Bonding
         std::erase_if(pairs, [&](const Pair& q) { return !keep[q.first] || !keep[q.second]; });
     }
     std::vector<std::int32_t> new_id(p.size(), -1);
-    Particles kept;
-    for (std::size_t k = 0; k < p.size(); ++k) {
-        if (!keep[k])
-            continue;
-        new_id[k] = static_cast<std::int32_t>(kept.size());
-        kept.x.push_back(p.x[k]);
-        kept.y.push_back(p.y[k]);
-        kept.phi.push_back(p.phi[k]);
-        kept.vx.push_back(p.vx[k]);
-        kept.vy.push_back(p.vy[k]);
-        kept.omega.push_back(p.omega[k]);
-        kept.fx.push_back(p.fx[k]);
-        kept.fy.push_back(p.fy[k]);
-        kept.torque.push_back(p.torque[k]);
-        kept.x0.push_back(p.x0[k]);
-        kept.y0.push_back(p.y0[k]);
-        kept.phi0.push_back(p.phi0[k]);
-        kept.radius.push_back(p.radius[k]);
-        kept.mass.push_back(p.mass[k]);
-        kept.inertia.push_back(p.inertia[k]);
-        kept.phase.push_back(p.phase[k]);
-        kept.held.push_back(p.held[k]);
-    }
+    std::int32_t next = 0;
+    for (std::size_t k = 0; k < p.size(); ++k)
+        if (keep[k])
+            new_id[k] = next++;
+    Particles kept = p.subset(keep);
     report.removed = static_cast<std::int64_t>(p.size() - kept.size());
     p = std::move(kept);
     for (auto& [i, j] : pairs)

@@ -229,4 +229,11 @@ TEST_F(Cli, UnreachableFibreFractionIsExitTwo) {
     EXPECT_FALSE(fs::exists(dir_ / "p.h5"));
 }
 
+TEST_F(Cli, ABoxNarrowerThanADiskIsExitTwoNotAHang) {
+    const auto cfg = file("thin.toml", "[packing]\ndisks = 3\naspect_ratio = 100.0\n");
+    const auto r = run("pack " + cfg.string() + " -o " + (dir_ / "p.h5").string());
+    EXPECT_EQ(r.status, 2);
+    EXPECT_CONTAINS(r.output, "narrower than a disk");
+}
+
 } // namespace

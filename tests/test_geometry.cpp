@@ -22,7 +22,6 @@
 #include <iostream>
 #include <limits>
 #include <numbers>
-#include <regex>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -252,14 +251,15 @@ TEST(RandomLayout, UnreachedTargetStopsAtMaxAttemptsAndSaysHowFarItGot) {
     // ~0.03 s here; the limit leaves a factor of 60 for a loaded machine.
     const auto message = within_seconds(2.0, [&] { return message_of(s, box, seed); });
     EXPECT_NE(message.find("target V_f = 0.7"), std::string::npos) << message;
-    EXPECT_NE(message.find("max_attempts = 200000"), std::string::npos) << message;
+    EXPECT_NE(message.find("in 200000 attempts (max_attempts = 200000)"), std::string::npos)
+        << message;
     EXPECT_NE(message.find("of 89 fibres"), std::string::npos) << message;
     EXPECT_NE(message.find("min_gap 0"), std::string::npos) << message;
     EXPECT_NE(message.find("raise max_attempts"), std::string::npos) << message;
-    std::smatch m;
-    ASSERT_TRUE(std::regex_search(message, m, std::regex("reached V_f = ([0-9.eE+-]+)")))
-        << message;
-    const double reached = std::stod(m[1]);
+    const std::string key = "reached V_f = ";
+    const auto at = message.find(key);
+    ASSERT_NE(at, std::string::npos) << message;
+    const double reached = std::stod(message.substr(at + key.size()));
     EXPECT_GT(reached, 0.40) << message; // RSA of touching disks passes 0.4 in 2·10⁵ attempts
     EXPECT_LT(reached, 0.70) << message;
 }
