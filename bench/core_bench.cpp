@@ -1,6 +1,7 @@
 // Google Benchmark suite of the core (bench/README.md): the bond-force kernel alone and the whole
 // time step, single thread, on regular triangular lattices of about 1e4, 4e4 and 1.6e5 disks.
 // Every benchmark reports wall-clock (real) time, and its per-item counters are derived from it.
+#include "config/keys.hpp"
 #include "core/bonding.hpp"
 #include "core/lattice.hpp"
 #include "core/model.hpp"
@@ -26,26 +27,13 @@ using cdem::Particles;
 
 // The specimen and material of the tension protocol (configs' defaults), every field set because
 // the settings structs carry no defaults.
+// The documented defaults (config/keys.cpp) with the benchmark's lattice size: no field left
+// unset when the settings grow.
 cdem::RunSettings tension_settings(std::int64_t columns, std::int64_t rows) {
-    cdem::RunSettings s;
-    s.specimen.kind = "triangular_lattice";
+    cdem::RunSettings s = cdem::config::defaults();
     s.specimen.columns = columns;
     s.specimen.rows = rows;
-    s.specimen.disk_radius = 1e-3;
-    s.specimen.thickness = 1.0;
-    s.material.density = 3950.0;
-    s.material.beam_modulus = 370e9;
-    s.material.beam_radius_ratio = 1.0;
-    s.bonding.gap_tolerance = 1e-6;
-    s.solver.time_step_safety = 0.1;
-    s.solver.damping.local = 0.7;
-    s.solver.damping.viscous = 0.0;
-    s.boundary.depth = 0.25;
-    s.loading.strain = 1e-4;
-    s.loading.steps = 20000;
-    s.loading.ramp_fraction = 0.2;
     s.loading.relax_steps = 0;
-    s.loading.record_every = 100;
     return s;
 }
 

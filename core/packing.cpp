@@ -322,29 +322,28 @@ class System {
 
 Collision next_collision(const HardDisks& h) {
     // Cells are sized for the largest radius at s = 1, as in the generator: predictions hold
-    // for states with scale ≤ 1.
+    // for states with scale ≤ 1. The generator's own event loop runs until its first collision:
+    // cell crossings are processed for every disk in time order, exactly as when packing.
     System system(h.radius, h.width, h.height, h.scale, h.growth);
     system.set_state(h);
-    Collision best{infinity, -1, 0};
-    for (std::int32_t i = 0; i < static_cast<std::int32_t>(system.size()); ++i) {
-        // Cell crossings are bookkeeping, not collisions: step over them.
-        System copy = system;
-        double t = 0.0;
-        Event e = copy.predict(i, t);
-        while (e.partner == cell_crossing && e.time < best.time) {
-            t = e.time;
-            copy.cross(i, e.target_cell, t);
-            e = copy.predict(i, t);
-        }
-        if (e.partner == cell_crossing || e.time > best.time)
+    std::priority_queue<Event, std::vector<Event>, Later> queue;
+    for (std::int32_t i = 0; i < static_cast<std::int32_t>(system.size()); ++i)
+        queue.push(system.predict(i, 0.0));
+    while (!queue.empty()) {
+        const Event e = queue.top();
+        queue.pop();
+        if (e.count_disk != system.count(e.disk))
             continue;
-        const std::int32_t a = e.partner >= 0 ? std::min(i, e.partner) : i;
-        const std::int32_t b = e.partner >= 0 ? std::max(i, e.partner) : e.partner;
-        if (e.time < best.time ||
-            (e.time == best.time && (a < best.i || (a == best.i && b < best.j))))
-            best = {e.time, a, b};
+        if (e.partner == cell_crossing) {
+            system.cross(e.disk, e.target_cell, e.time);
+            queue.push(system.predict(e.disk, e.time));
+            continue;
+        }
+        if (e.partner >= 0)
+            return {e.time, std::min(e.disk, e.partner), std::max(e.disk, e.partner)};
+        return {e.time, e.disk, e.partner};
     }
-    return best;
+    return {infinity, -1, 0};
 }
 
 Collision next_collision_brute_force(const HardDisks& h) {

@@ -7,6 +7,7 @@
 #include "particles.hpp"
 #include "settings.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -61,7 +62,9 @@ inline double pair_collision_time(double rx, double ry, double wx, double wy, do
     }
     // Receding, but the growth is faster than the relative speed (a < 0): the positive root,
     // in the form that is stable for b ≥ 0 (the other form is 0/0 at contact).
-    return (b + std::sqrt(b * b - a * c)) / -a;
+    // max(·, 0): at contact, separating at exactly the growth speed, rounding can make the
+    // discriminant −1e-30 and the root NaN.
+    return (b + std::sqrt(std::max(b * b - a * c, 0.0))) / -a;
 }
 
 // A hard-disk state at one instant (reduced units, scale ≤ 1), to check the event-driven core.
