@@ -3,6 +3,8 @@
 #include "config/keys.hpp"
 #include "config/load.hpp"
 
+#include "test_support.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -34,28 +36,17 @@ Outcome run(const std::string& arguments) {
 
 class Cli : public ::testing::Test {
   protected:
-    void SetUp() override {
-        dir_ = fs::temp_directory_path() /
-               ("cdem_test_cli_" +
-                std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-    }
-    void TearDown() override { fs::remove_all(dir_); }
     fs::path file(const std::string& name, const std::string& text) {
         const fs::path p = dir_ / name;
         std::ofstream(p) << text;
         return p;
     }
-    fs::path dir_;
+    cdem::test::TemporaryFolder folder_{"cdem_test_cli"};
+    const fs::path& dir_ = folder_.path();
 };
 
 const std::string small = " --set specimen.columns=8 --set specimen.rows=5 --set loading.steps=500"
                           " --set loading.relax_steps=500";
-
-#define EXPECT_CONTAINS(haystack, needle)                                                          \
-    EXPECT_NE(std::string(haystack).find(needle), std::string::npos)                               \
-        << "output: " << (haystack) << "\nexpected to contain: " << (needle)
 
 TEST_F(Cli, HelpOnEveryCommand) {
     const auto top = run("--help");

@@ -3,6 +3,8 @@
 #include "config/keys.hpp"
 #include "config/load.hpp"
 
+#include "test_support.hpp"
+
 #include <gtest/gtest.h>
 
 #include <string>
@@ -20,10 +22,6 @@ std::string error_of(const std::string& text, const std::vector<std::string>& ov
     }
     return "";
 }
-
-#define EXPECT_CONTAINS(haystack, needle)                                                          \
-    EXPECT_NE(std::string(haystack).find(needle), std::string::npos)                               \
-        << "message: " << (haystack) << "\nexpected to contain: " << (needle)
 
 TEST(Config, DefaultsRoundTripThroughTheirTomlExactly) {
     const auto defaults = cdem::config::defaults();

@@ -6,6 +6,8 @@
 #include "io/layout.hpp"
 #include "io/packing_file.hpp"
 
+#include "test_support.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -31,14 +33,6 @@ class PackingFile : public ::testing::Test {
         delete settings_;
         delete specimen_;
     }
-    void SetUp() override {
-        dir_ = fs::temp_directory_path() /
-               ("cdem_test_packing_file_" +
-                std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-    }
-    void TearDown() override { fs::remove_all(dir_); }
 
     fs::path write(const std::string& name) {
         const fs::path p = dir_ / name;
@@ -57,7 +51,8 @@ class PackingFile : public ::testing::Test {
 
     static cdem::RunSettings* settings_;
     static cdem::Specimen* specimen_;
-    fs::path dir_;
+    cdem::test::TemporaryFolder folder_{"cdem_test_packing_file"};
+    const fs::path& dir_ = folder_.path();
 };
 cdem::RunSettings* PackingFile::settings_ = nullptr;
 cdem::Specimen* PackingFile::specimen_ = nullptr;

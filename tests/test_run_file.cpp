@@ -7,6 +7,8 @@
 #include "io/layout.hpp"
 #include "io/run_file.hpp"
 
+#include "test_support.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -32,14 +34,6 @@ class RunFile : public ::testing::Test {
         delete settings_;
         delete result_;
     }
-    void SetUp() override {
-        dir_ = fs::temp_directory_path() /
-               ("cdem_test_run_file_" +
-                std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-    }
-    void TearDown() override { fs::remove_all(dir_); }
 
     fs::path write(const std::string& name) {
         const fs::path p = dir_ / name;
@@ -49,7 +43,8 @@ class RunFile : public ::testing::Test {
 
     static cdem::RunSettings* settings_;
     static cdem::TensionResult* result_;
-    fs::path dir_;
+    cdem::test::TemporaryFolder folder_{"cdem_test_run_file"};
+    const fs::path& dir_ = folder_.path();
 };
 cdem::RunSettings* RunFile::settings_ = nullptr;
 cdem::TensionResult* RunFile::result_ = nullptr;
@@ -95,8 +90,8 @@ TEST_F(RunFile, ParticlesFollowH5md) {
     EXPECT_GT(H5Aexists_by_name(file.id(), "/h5md", "version", H5P_DEFAULT), 0);
     EXPECT_GT(H5Lexists(file.id(), "/h5md/author", H5P_DEFAULT), 0);
     EXPECT_GT(H5Lexists(file.id(), "/h5md/creator", H5P_DEFAULT), 0);
-    const cdem::h5::Handle position(
-        H5Gopen2(file.id(), "/particles/all/position", H5P_DEFAULT), H5Gclose, "open");
+    const cdem::h5::Handle position(H5Gopen2(file.id(), "/particles/all/position", H5P_DEFAULT),
+                                    H5Gclose, "open");
     const auto value = cdem::h5::read_doubles(position.id(), "value");
     const auto& p = result_->final_state.particles;
     ASSERT_EQ(value.size(), 2 * 2 * p.size()); // [frame, particle, xy]
