@@ -5,6 +5,7 @@ add_library(cdem_core
   geometry.cpp
   packing.cpp
   specimen.cpp
+  stress.cpp
   step.cpp
   uniaxial_tension.cpp
   verification.cpp)

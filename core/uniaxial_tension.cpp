@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace cdem {
 
@@ -130,6 +131,15 @@ TensionResult run_uniaxial_tension(const RunSettings& s, Specimen specimen,
     if (out.curve.back().step != m.step)
         sample();
     out.unbalanced_force_ratio = unbalanced_force_ratio(m, m.boundaries[right]);
+    double disk_area = 0.0;
+    for (double r : m.particles.radius)
+        disk_area += std::numbers::pi * r * r;
+    out.stresses = particle_stresses(m.particles, m.bonds, s.specimen.thickness,
+                                     disk_area / (out.width * out.height));
+    const double span = mean_reference_position(m.particles, m.boundaries[right].members).x -
+                        mean_reference_position(m.particles, m.boundaries[left].members).x;
+    out.volume_average_ratio = volume_weighted_sum(out.stresses).xx /
+                               (out.curve.back().stress * span * out.height * s.specimen.thickness);
     const CurveSample& last = out.curve.back();
     out.youngs_modulus = last.stress / last.strain;
     out.poisson_ratio = -last.lateral_strain / last.strain;

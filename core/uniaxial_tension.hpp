@@ -7,6 +7,7 @@
 #include "model.hpp"
 #include "settings.hpp"
 #include "specimen.hpp"
+#include "stress.hpp"
 
 #include <cstdint>
 #include <functional>
@@ -38,6 +39,12 @@ struct TensionResult {
     // fell below loading.relax_tolerance within loading.relax_steps.
     double unbalanced_force_ratio;
     bool relaxed;
+    // Particle stresses at the end (MODEL.md §6, Ω_i = π R_i²/φ with φ over the bounding box),
+    // and the volume-average check: Σ V_i σ_xx,i over σ_xx · V, σ_xx = R_right/(H e) and V the
+    // loaded span (between the mean reference positions of the left and right sets) × H × e.
+    // It is 1 in static equilibrium by the discrete virial theorem.
+    ParticleStresses stresses;
+    double volume_average_ratio;
     double time_step;
     double width, height; // of the specimen's bounding box [m]
     std::int64_t disks, bonds;

@@ -3,6 +3,7 @@
 #include "bonding.hpp"
 #include "specimen.hpp"
 #include "step.hpp"
+#include "uniaxial_tension.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -97,6 +98,14 @@ VerificationResult verify_two_disk_energy() {
     }
     const double drift = std::abs(last - first) / weights / e0;
     return judged("two_disk_energy", "relative energy drift [-]", drift, 0.0, 1e-6);
+}
+
+VerificationResult verify_volume_average(const RunSettings& defaults) {
+    RunSettings s = defaults;
+    s.specimen.kind = "triangular_lattice";
+    const TensionResult r = run_uniaxial_tension(s);
+    return judged("volume_average", "sum V_i sigma_xx,i / (sigma_xx V) [-]", r.volume_average_ratio,
+                  1.0, 0.01);
 }
 
 std::vector<VerificationResult> verify_packing(const RunSettings& defaults) {

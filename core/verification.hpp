@@ -38,6 +38,11 @@ VerificationResult verify_two_disk_energy();
 // `defaults`: the settings every key's default gives (config::defaults(); core cannot see them).
 std::vector<VerificationResult> verify_packing(const RunSettings& defaults);
 
+// Σ V_i σ_i over a specimen under uniform tension against the macro stress times the loaded
+// volume (MODEL.md §6 check), on the default lattice tension relaxed to static equilibrium.
+// Reference 1, tolerance 1 %.
+VerificationResult verify_volume_average(const RunSettings& defaults);
+
 // A case runs one check (most) or several sharing one expensive set-up (packing).
 struct VerificationCase {
     std::string name;

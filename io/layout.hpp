@@ -34,6 +34,12 @@ inline constexpr const char* force = "force";       // [frame, particle, 2]
 inline constexpr const char* radius = "radius";             // [particle]
 inline constexpr const char* species = "species";           // [particle]: 0 matrix, 1 fibre
 inline constexpr const char* coordination = "coordination"; // [particle]: bonds (packings)
+// particle stresses of a run's final frame (MODEL.md §6) [Pa]
+inline constexpr const char* stress_xx = "stress_xx";
+inline constexpr const char* stress_xy = "stress_xy";
+inline constexpr const char* stress_yy = "stress_yy";
+inline constexpr const char* stress_hydrostatic = "stress_hydrostatic";                   // σ_h
+inline constexpr const char* stress_hydrostatic_positive = "stress_hydrostatic_positive"; // ⟨σ_h⟩₊
 
 // cdem's own groups
 inline constexpr const char* config = "/config"; // attribute "toml": resolved config

@@ -42,6 +42,7 @@ void write_summary(hid_t file, const TensionResult& r) {
     h5::attribute(s.id(), "poisson_ratio", r.poisson_ratio);
     h5::attribute(s.id(), "reaction_mismatch", r.reaction_mismatch);
     h5::attribute(s.id(), "kinetic_to_strain", r.kinetic_to_strain);
+    h5::attribute(s.id(), "volume_average_ratio", r.volume_average_ratio);
     h5::attribute(s.id(), "unbalanced_force_ratio", r.unbalanced_force_ratio);
     h5::attribute(s.id(), "relaxed", std::int64_t{r.relaxed ? 1 : 0});
     h5::attribute(s.id(), "steps", r.final_state.step);
@@ -50,6 +51,21 @@ void write_summary(hid_t file, const TensionResult& r) {
     h5::attribute(s.id(), "height", r.height);
     h5::attribute(s.id(), "disks", r.disks);
     h5::attribute(s.id(), "bonds", r.bonds);
+}
+
+// Particle stresses of the final frame (MODEL.md §6), as per-disk datasets ParaView shows.
+std::vector<ParticleScalar> stress_fields(const TensionResult& r) {
+    const ParticleStresses& s = r.stresses;
+    std::vector<double> h(s.xx.size()), positive(s.xx.size());
+    for (std::size_t k = 0; k < s.xx.size(); ++k) {
+        h[k] = hydrostatic(s.xx[k], s.yy[k]);
+        positive[k] = positive_part(h[k]);
+    }
+    return {{layout::stress_xx, s.xx},
+            {layout::stress_xy, s.xy},
+            {layout::stress_yy, s.yy},
+            {layout::stress_hydrostatic, h},
+            {layout::stress_hydrostatic_positive, positive}};
 }
 
 } // namespace
@@ -65,10 +81,13 @@ void write_run_file(const std::filesystem::path& path, const std::string& resolv
             write_header(file, layout::run_schema, resolved_toml);
             write_curve(file, result);
             write_summary(file, result);
-            write_particles(file, p, frames, result.width, result.height, {});
+            write_particles(file, p, frames, result.width, result.height, stress_fields(result));
             write_bonds(file, result.final_state.bonds);
         },
-        [&] { write_xdmf(xdmf_path(path), path.filename().string(), frames, p.size(), {}); });
+        [&] {
+            write_xdmf(xdmf_path(path), path.filename().string(), frames, p.size(),
+                       stress_fields(result));
+        });
 }
 
 } // namespace cdem::io

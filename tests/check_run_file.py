@@ -32,6 +32,10 @@ def main():
         assert curve["stress"].attrs["unit"] == "Pa"
         assert curve["stress"].shape == curve["strain"].shape == curve["step"].shape
         assert f["summary"].attrs["youngs_modulus"] > 0
+        for name in ("stress_xx", "stress_xy", "stress_yy", "stress_hydrostatic",
+                     "stress_hydrostatic_positive"):
+            assert f["particles/all"][name].shape == (n,), name
+        assert abs(f["summary"].attrs["volume_average_ratio"] - 1.0) < 0.05
         assert "[loading]" in f["config"].attrs["toml"]
     check_xdmf(out[:-3] + ".xdmf", workdir, n)
     print("h5py reads", out, "with", n, "disks, and its XDMF resolves: OK")

@@ -1,0 +1,39 @@
+// Particle stresses (MODEL.md §6, Zhou 2003): the force part of the virial per disk,
+// σ_i = 1/(2 V_i) Σ_{bonds of i} sym((x_j − x_i) ⊗ f_ij), f_ij the force on i from j, tension
+// positive, with V_i = Ω_i e and Ω_i = π R_i²/φ (the MODEL.md default; the radical-Voronoi
+// alternative comes with the mesoscale stresses). Over a specimen in equilibrium
+// Σ V_i σ_i = Σ_bonds (x_j − x_i) ⊗ f_ij = Σ_k x_k ⊗ F_ext,k: the discrete virial theorem, which
+// the volume-average check tests.
+#pragma once
+
+#include "bonds.hpp"
+#include "particles.hpp"
+
+#include <vector>
+
+namespace cdem {
+
+struct ParticleStresses {
+    std::vector<double> xx, xy, yy; // [Pa]
+    std::vector<double> volume;     // V_i [m³]
+};
+
+// Beams only (contacts come with the fracture module). `compacity` is φ of Ω_i = π R_i²/φ.
+ParticleStresses particle_stresses(const Particles& p, const Bonds& b, double thickness,
+                                   double compacity);
+
+// σ_h = (σ_xx + σ_yy)/2 (MODEL.md §6) and its positive part ⟨σ_h⟩₊, what the paper maps.
+inline double hydrostatic(double xx, double yy) {
+    return 0.5 * (xx + yy);
+}
+inline double positive_part(double v) {
+    return v > 0.0 ? v : 0.0;
+}
+
+struct Tensor2 {
+    double xx, xy, yy;
+};
+// Σ_i V_i σ_i [N m]: equals Σ_bonds sym(l ⊗ f) whatever the volume convention.
+Tensor2 volume_weighted_sum(const ParticleStresses& s);
+
+} // namespace cdem

@@ -1,0 +1,106 @@
+// Particle stresses (core/stress.cpp, MODEL.md §6) on configurations whose answer is known: a
+// stretched pair, rigid motions, a lattice under uniform strain (the closed-form lattice moduli),
+// and the discrete virial theorem on a relaxed tension test.
+#include "config/keys.hpp"
+#include "core/bonding.hpp"
+#include "core/lattice.hpp"
+#include "core/stress.hpp"
+#include "core/uniaxial_tension.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace {
+
+constexpr double R = 1e-3, E = 370e9, density = 3950.0, thickness = 1.0;
+
+cdem::Particles pair_at(double dx, double dy) {
+    cdem::Particles p;
+    p.add(0.0, 0.0, R, density, thickness);
+    p.add(dx, dy, R, density, thickness);
+    return p;
+}
+
+TEST(ParticleStress, StretchedPairGivesTensionAlongTheBond) {
+    cdem::Particles p = pair_at(2.0 * R, 0.0);
+    cdem::Bonds b;
+    cdem::add_beams(p, {{0, 1}}, {E, 1.0}, b);
+    const double stretch = 1e-9;
+    p.x[1] += stretch;
+    const double phi = 0.5;
+    const auto s = cdem::particle_stresses(p, b, thickness, phi);
+    const double volume = std::numbers::pi * R * R / phi * thickness;
+    const double N = E * b.area[0] * stretch / (2.0 * R);
+    for (int d : {0, 1}) {
+        EXPECT_NEAR(s.xx[d], (2.0 * R + stretch) * N / (2.0 * volume), 1e-9 * s.xx[d]) << d;
+        EXPECT_GT(s.xx[d], 0.0); // tension positive
+        EXPECT_NEAR(s.yy[d], 0.0, 1e-12 * s.xx[d]);
+        EXPECT_NEAR(s.xy[d], 0.0, 1e-12 * s.xx[d]);
+        EXPECT_DOUBLE_EQ(s.volume[d], volume);
+    }
+    p.x[1] -= 2.0 * stretch; // compression
+    EXPECT_LT(cdem::particle_stresses(p, b, thickness, phi).xx[0], 0.0);
+}
+
+TEST(ParticleStress, RigidMotionsGiveNoStress) {
+    cdem::Particles p = pair_at(1.2 * R, 1.6 * R);
+    cdem::Bonds b;
+    cdem::add_beams(p, {{0, 1}}, {E, 1.0}, b);
+    const double a = 2.0; // rotate the pair and its disks by 2 rad about the origin, then shift
+    for (std::size_t k = 0; k < 2; ++k) {
+        const double x = p.x[k], y = p.y[k];
+        p.x[k] = std::cos(a) * x - std::sin(a) * y + 5e-3;
+        p.y[k] = std::sin(a) * x + std::cos(a) * y - 2e-3;
+        p.phi[k] += a;
+    }
+    const auto s = cdem::particle_stresses(p, b, thickness, 0.9);
+    for (int d : {0, 1}) {
+        EXPECT_NEAR(s.xx[d], 0.0, 1e-3);
+        EXPECT_NEAR(s.xy[d], 0.0, 1e-3);
+        EXPECT_NEAR(s.yy[d], 0.0, 1e-3);
+    }
+}
+
+// Under an affine strain with no node rotation (the equilibrium of a triangular lattice under
+// uniform strain), an interior disk's stress is the continuum one: with Ω_i = π R²/φ and the
+// lattice's φ = π/(2√3), V_i is exactly the area of a lattice cell, so
+// σ = λ tr ε I + 2μ ε with λ = (√3/4)(k_a − k_s)/e, μ = (√3/4)(k_a + k_s)/e
+// (k_a = E S/L0, k_s = 12 E I/L0³; derivation in tests/test_tension.cpp).
+TEST(ParticleStress, InteriorOfAUniformlyStrainedLatticeHasTheContinuumStress) {
+    cdem::Particles p = cdem::triangular_lattice({21, 21, R, density, thickness});
+    cdem::Bonds b;
+    cdem::add_beams(p, cdem::close_pairs(p, 1e-9), {E, 1.0}, b);
+    const double exx = 2e-7, eyy = -0.7e-7, exy = 1.3e-7;
+    for (std::size_t k = 0; k < p.size(); ++k) {
+        const double x = p.x0[k], y = p.y0[k];
+        p.x[k] = x + exx * x + exy * y;
+        p.y[k] = y + exy * x + eyy * y;
+    }
+    const double phi = std::numbers::pi / (2.0 * std::sqrt(3.0));
+    const auto s = cdem::particle_stresses(p, b, thickness, phi);
+    const double ka = E * b.area[0] / (2.0 * R);
+    const double ks = 12.0 * E * b.second_moment[0] / std::pow(2.0 * R, 3);
+    const double lambda = std::sqrt(3.0) / 4.0 * (ka - ks) / thickness;
+    const double mu = std::sqrt(3.0) / 4.0 * (ka + ks) / thickness;
+    const std::size_t centre = p.size() / 2; // middle of the middle row: interior
+    const double scale = 2.0 * mu * exx;
+    EXPECT_NEAR(s.xx[centre], lambda * (exx + eyy) + 2.0 * mu * exx, 1e-6 * scale);
+    EXPECT_NEAR(s.yy[centre], lambda * (exx + eyy) + 2.0 * mu * eyy, 1e-6 * scale);
+    EXPECT_NEAR(s.xy[centre], 2.0 * mu * exy, 1e-6 * scale);
+}
+
+// Σ V_i σ_i = Σ_k x_k ⊗ F_ext,k in static equilibrium, whatever the volumes: on the relaxed
+// default tension the ratio to σ_xx times the loaded volume is 1 to the relaxation's precision.
+TEST(ParticleStress, VolumeAverageEqualsTheMacroStressTimesTheVolume) {
+    const auto r = cdem::run_uniaxial_tension(cdem::config::defaults());
+    std::cout << "sum V sigma_xx / (sigma_xx V) = " << r.volume_average_ratio << "\n";
+    EXPECT_NEAR(r.volume_average_ratio, 1.0, 1e-3);
+    // The lateral stress sums to zero: the top and bottom edges are free.
+    const auto total = cdem::volume_weighted_sum(r.stresses);
+    EXPECT_NEAR(total.yy / total.xx, 0.0, 1e-3);
+    EXPECT_NEAR(total.xy / total.xx, 0.0, 1e-3);
+}
+
+} // namespace
