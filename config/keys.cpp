@@ -210,6 +210,11 @@ std::vector<Key> declare_keys(RunSettings& s) {
                open_closed(0.0, 1.0)),
         number("loading.record_every", &s.loading.record_every, int64_t{100}, "steps",
                "steps between two samples of the load-displacement curve", between(1, 1e10)),
+        // [stress] -------------------------------------------------------------------------
+        number("stress.grid_cell", &s.stress.grid_cell, 5.0, "mean diameters",
+               "side h of the square cells of the mesoscale Love-Weber stress written with a "
+               "run's final frame (MODEL.md §6)",
+               between(0.5, 1e4)),
     };
 }
 

@@ -2,6 +2,7 @@ add_library(cdem_core
   boundary.cpp
   bonding.cpp
   lattice.cpp
+  mesoscale.cpp
   geometry.cpp
   packing.cpp
   specimen.cpp

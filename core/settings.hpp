@@ -71,6 +71,10 @@ struct SolverSettings {
     Damping damping;
 };
 
+struct StressSettings {
+    double grid_cell; // side h of the Love–Weber grid cells, in mean disk diameters (MODEL.md §6)
+};
+
 struct BoundarySettings {
     double depth; // a disk belongs to an edge's set if its rim is within depth·D̄ of the edge
 };
@@ -96,6 +100,7 @@ struct RunSettings {
     SolverSettings solver;
     BoundarySettings boundary;
     LoadingSettings loading;
+    StressSettings stress;
 };
 
 } // namespace cdem

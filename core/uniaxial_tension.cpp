@@ -140,6 +140,9 @@ TensionResult run_uniaxial_tension(const RunSettings& s, Specimen specimen,
                         mean_reference_position(m.particles, m.boundaries[left].members).x;
     out.volume_average_ratio = volume_weighted_sum(out.stresses).xx /
                                (out.curve.back().stress * span * out.height * s.specimen.thickness);
+    out.mesoscale =
+        grid_stress(m.particles, m.bonds, s.specimen.thickness, box.xmin, box.ymin, out.width,
+                    out.height, s.stress.grid_cell * 2.0 * mean_radius(m.particles));
     const CurveSample& last = out.curve.back();
     out.youngs_modulus = last.stress / last.strain;
     out.poisson_ratio = -last.lateral_strain / last.strain;

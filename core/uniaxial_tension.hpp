@@ -4,6 +4,7 @@
 // relaxation; the quasi-static check compares the two reactions along the loading.
 #pragma once
 
+#include "mesoscale.hpp"
 #include "model.hpp"
 #include "settings.hpp"
 #include "specimen.hpp"
@@ -45,6 +46,9 @@ struct TensionResult {
     // It is 1 in static equilibrium by the discrete virial theorem.
     ParticleStresses stresses;
     double volume_average_ratio;
+    // Mesoscale Love–Weber stress of the final frame on the bounding box, cells of
+    // stress.grid_cell.
+    GridStress mesoscale;
     double time_step;
     double width, height; // of the specimen's bounding box [m]
     std::int64_t disks, bonds;

@@ -52,6 +52,8 @@ inline constexpr const char* bond_state = "state";     // [bond]: 0 intact, 1 br
 inline constexpr const char* curve = "/curve";         // load-displacement curve columns (runs)
 inline constexpr const char* summary = "/summary";     // scalar attributes of a run
 inline constexpr const char* quality = "/quality";     // quality report of a packing (attributes)
-inline constexpr const char* fibres = "/fibres";       // circles, holes: [n, 3] x, y, radius
+inline constexpr const char* mesoscale_grid = "/mesoscale/grid"; // Love–Weber stress of a run:
+// xx, xy, yy, hydrostatic, area [row, column]; attributes x0, y0, cell [m]
+inline constexpr const char* fibres = "/fibres"; // circles, holes: [n, 3] x, y, radius
 
 } // namespace cdem::layout

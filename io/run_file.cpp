@@ -68,6 +68,22 @@ std::vector<ParticleScalar> stress_fields(const TensionResult& r) {
             {layout::stress_hydrostatic_positive, positive}};
 }
 
+void write_mesoscale(hid_t file, const GridStress& g) {
+    const Handle group = h5::create_group(file, layout::mesoscale_grid);
+    h5::attribute(group.id(), "x0", g.x0);
+    h5::attribute(group.id(), "y0", g.y0);
+    h5::attribute(group.id(), "cell", g.cell);
+    const std::vector<hsize_t> shape{static_cast<hsize_t>(g.ny), static_cast<hsize_t>(g.nx)};
+    std::vector<double> h(g.xx.size());
+    for (std::size_t c = 0; c < h.size(); ++c)
+        h[c] = hydrostatic(g.xx[c], g.yy[c]);
+    h5::write(group.id(), "xx", g.xx, shape);
+    h5::write(group.id(), "xy", g.xy, shape);
+    h5::write(group.id(), "yy", g.yy, shape);
+    h5::write(group.id(), "hydrostatic", h, shape);
+    h5::write(group.id(), "area", g.area, shape);
+}
+
 } // namespace
 
 void write_run_file(const std::filesystem::path& path, const std::string& resolved_toml,
@@ -83,6 +99,7 @@ void write_run_file(const std::filesystem::path& path, const std::string& resolv
             write_summary(file, result);
             write_particles(file, p, frames, result.width, result.height, stress_fields(result));
             write_bonds(file, result.final_state.bonds);
+            write_mesoscale(file, result.mesoscale);
         },
         [&] {
             write_xdmf(xdmf_path(path), path.filename().string(), frames, p.size(),

@@ -36,6 +36,8 @@ def main():
                      "stress_hydrostatic_positive"):
             assert f["particles/all"][name].shape == (n,), name
         assert abs(f["summary"].attrs["volume_average_ratio"] - 1.0) < 0.05
+        grid = f["mesoscale/grid"]
+        assert grid["hydrostatic"].shape == grid["area"].shape and grid.attrs["cell"] > 0
         assert "[loading]" in f["config"].attrs["toml"]
     check_xdmf(out[:-3] + ".xdmf", workdir, n)
     print("h5py reads", out, "with", n, "disks, and its XDMF resolves: OK")
