@@ -25,12 +25,13 @@ struct BeamMaterial {
 };
 
 inline BondFamily family_of(Phase a, Phase b) {
-    if (a != b) return BondFamily::interface;
+    if (a != b)
+        return BondFamily::interface;
     return a == Phase::fibre ? BondFamily::fibre : BondFamily::matrix;
 }
 
-// Appends one intact beam per pair (family from the phases of its disks): L0 the current centre distance, α0 the current chord
-// direction, φ0 the current rotations, section per MODEL.md §3.
+// Appends one intact beam per pair (family from the phases of its disks): L0 the current centre
+// distance, α0 the current chord direction, φ0 the current rotations, section per MODEL.md §3.
 void add_beams(const Particles& p, const std::vector<Pair>& pairs, const BeamMaterial& material,
                Bonds& bonds);
 

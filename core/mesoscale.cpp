@@ -1,6 +1,6 @@
 #include "mesoscale.hpp"
 
-#include "beam.hpp"
+#include "stress.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -67,16 +67,12 @@ GridStress grid_stress(const Particles& p, const Bonds& b, double thickness, dou
         if (b.state[k] != BondState::intact)
             continue;
         const std::int32_t i = b.i[k], j = b.j[k];
-        const double lx = p.x[j] - p.x[i], ly = p.y[j] - p.y[i];
-        const BeamRest rest{b.length0[k], b.dir0_x[k], b.dir0_y[k], b.phi_i0[k], b.phi_j0[k]};
-        const BeamSection section{b.modulus[k], b.area[k], b.second_moment[k]};
-        const BeamResponse r = beam_response(lx, ly, p.phi[i], p.phi[j], rest, section);
-        const double xx = lx * r.fx, yy = ly * r.fy, xy = 0.5 * (lx * r.fy + ly * r.fx);
+        const Tensor2 v = bond_virial(b, p, k);
         for (const auto& [c, w] : segment_cells(p.x[i], p.y[i], p.x[j], p.y[j], g)) {
             const auto u = static_cast<std::size_t>(c);
-            g.xx[u] += w * xx;
-            g.xy[u] += w * xy;
-            g.yy[u] += w * yy;
+            g.xx[u] += w * v.xx;
+            g.xy[u] += w * v.xy;
+            g.yy[u] += w * v.yy;
         }
     }
     for (std::size_t c = 0; c < cells; ++c) {

@@ -1,6 +1,6 @@
 #include "step.hpp"
 
-#include "beam.hpp"
+#include "bond_force.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -39,13 +39,6 @@ inline void half_kick(Particles& p, std::size_t k, double half_dt) {
         p.omega[k] += half_dt * p.torque[k] / p.inertia[k];
 }
 
-// The beam of bond k at the current positions and rotations.
-inline BeamResponse bond_response(const Bonds& b, const Particles& p, std::size_t k) {
-    const std::int32_t i = b.i[k], j = b.j[k];
-    const BeamRest rest{b.length0[k], b.dir0_x[k], b.dir0_y[k], b.phi_i0[k], b.phi_j0[k]};
-    const BeamSection section{b.modulus[k], b.area[k], b.second_moment[k]};
-    return beam_response(p.x[j] - p.x[i], p.y[j] - p.y[i], p.phi[i], p.phi[j], rest, section);
-}
 } // namespace
 
 void kick_and_drift(Particles& p, double dt) {

@@ -1,6 +1,6 @@
 #include "stress.hpp"
 
-#include "beam.hpp"
+#include "bond_force.hpp"
 
 #include <numbers>
 
@@ -16,21 +16,21 @@ ParticleStresses particle_stresses(const Particles& p, const Bonds& b, double th
     for (std::size_t k = 0; k < b.size(); ++k) {
         if (b.state[k] != BondState::intact)
             continue;
-        const std::int32_t i = b.i[k], j = b.j[k];
-        const double lx = p.x[j] - p.x[i], ly = p.y[j] - p.y[i];
-        const BeamRest rest{b.length0[k], b.dir0_x[k], b.dir0_y[k], b.phi_i0[k], b.phi_j0[k]};
-        const BeamSection section{b.modulus[k], b.area[k], b.second_moment[k]};
-        const BeamResponse r = beam_response(lx, ly, p.phi[i], p.phi[j], rest, section);
-        // sym(l ⊗ f_i); disk j sees (−l) ⊗ (−f_i), the same tensor.
-        const double xx = lx * r.fx, yy = ly * r.fy, xy = 0.5 * (lx * r.fy + ly * r.fx);
-        for (const std::int32_t d : {i, j}) {
+        const Tensor2 v = bond_virial(b, p, k);
+        for (const std::int32_t d : {b.i[k], b.j[k]}) {
             const double w = 0.5 / s.volume[d];
-            s.xx[d] += w * xx;
-            s.xy[d] += w * xy;
-            s.yy[d] += w * yy;
+            s.xx[d] += w * v.xx;
+            s.xy[d] += w * v.xy;
+            s.yy[d] += w * v.yy;
         }
     }
     return s;
+}
+
+Tensor2 bond_virial(const Bonds& b, const Particles& p, std::size_t k) {
+    const double lx = p.x[b.j[k]] - p.x[b.i[k]], ly = p.y[b.j[k]] - p.y[b.i[k]];
+    const BeamResponse r = bond_response(b, p, k);
+    return {lx * r.fx, 0.5 * (lx * r.fy + ly * r.fx), ly * r.fy};
 }
 
 Tensor2 volume_weighted_sum(const ParticleStresses& s) {

@@ -13,6 +13,10 @@
 
 namespace cdem {
 
+struct Tensor2 {
+    double xx, xy, yy;
+};
+
 struct ParticleStresses {
     std::vector<double> xx, xy, yy; // [Pa]
     std::vector<double> volume;     // V_i [m³]
@@ -30,9 +34,10 @@ inline double positive_part(double v) {
     return v > 0.0 ? v : 0.0;
 }
 
-struct Tensor2 {
-    double xx, xy, yy;
-};
+// sym(l ⊗ f) of bond k [N m]: l = x_j − x_i, f the beam's force on i (disk j sees (−l) ⊗ (−f),
+// the same tensor). The bond's whole contribution to Σ V σ, at either scale.
+Tensor2 bond_virial(const Bonds& b, const Particles& p, std::size_t k);
+
 // Σ_i V_i σ_i [N m]: equals Σ_bonds sym(l ⊗ f) whatever the volume convention.
 Tensor2 volume_weighted_sum(const ParticleStresses& s);
 

@@ -524,8 +524,8 @@ TEST(BeamChordAngle, AgreesWithAtan2EverywhereAndAcrossTheFastPathThreshold) {
         check(rng.uniform(-pi, pi));
         check(rng.uniform(-1e-6, 1e-6));
     }
-    for (const double a : {0.0, 1e-300, -1e-300, threshold, -threshold, std::nextafter(threshold, 1.0),
-                           0.5 * pi, pi, -0.5 * pi})
+    for (const double a : {0.0, 1e-300, -1e-300, threshold, -threshold,
+                           std::nextafter(threshold, 1.0), 0.5 * pi, pi, -0.5 * pi})
         check(a);
     std::cout << "largest relative difference from atan2: " << worst << "\n";
 }
