@@ -60,27 +60,12 @@ GridStress grid_stress(const Particles& p, const Bonds& b, double thickness, dou
                          h = std::min(cell, height - iy * cell);
             g.area[static_cast<std::size_t>(iy * g.nx + ix)] = w * h;
         }
-    g.xx.assign(cells, 0.0);
-    g.xy.assign(cells, 0.0);
-    g.yy.assign(cells, 0.0);
-    for (std::size_t k = 0; k < b.size(); ++k) {
-        if (b.state[k] != BondState::intact)
-            continue;
-        const std::int32_t i = b.i[k], j = b.j[k];
-        const Tensor2 v = bond_virial(b, p, k);
-        for (const auto& [c, w] : segment_cells(p.x[i], p.y[i], p.x[j], p.y[j], g)) {
-            const auto u = static_cast<std::size_t>(c);
-            g.xx[u] += w * v.xx;
-            g.xy[u] += w * v.xy;
-            g.yy[u] += w * v.yy;
-        }
-    }
-    for (std::size_t c = 0; c < cells; ++c) {
-        const double volume = g.area[c] * thickness;
-        g.xx[c] /= volume;
-        g.xy[c] /= volume;
-        g.yy[c] /= volume;
-    }
+    love_weber_stress(
+        p, b, thickness, g.area,
+        [&](std::int32_t i, std::int32_t j) {
+            return segment_cells(p.x[i], p.y[i], p.x[j], p.y[j], g);
+        },
+        g.xx, g.xy, g.yy);
     return g;
 }
 

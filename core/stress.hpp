@@ -38,6 +38,36 @@ inline double positive_part(double v) {
 // the same tensor). The bond's whole contribution to Σ V σ, at either scale.
 Tensor2 bond_virial(const Bonds& b, const Particles& p, std::size_t k);
 
+// Love–Weber stress of a tessellation (MODEL.md §6): each intact bond's sym(l ⊗ f) is shared
+// among cells by `share(i, j)`, a list of (cell, fraction of the branch) pairs summing to 1, and
+// each cell's sum divided by its volume area[c]·e. The grid and the Voronoi cells differ only in
+// `share` and `area`.
+template <class Share>
+void love_weber_stress(const Particles& p, const Bonds& b, double thickness,
+                       const std::vector<double>& area, Share share, std::vector<double>& xx,
+                       std::vector<double>& xy, std::vector<double>& yy) {
+    xx.assign(area.size(), 0.0);
+    xy.assign(area.size(), 0.0);
+    yy.assign(area.size(), 0.0);
+    for (std::size_t k = 0; k < b.size(); ++k) {
+        if (b.state[k] != BondState::intact)
+            continue;
+        const Tensor2 v = bond_virial(b, p, k);
+        for (const auto& [c, w] : share(b.i[k], b.j[k])) {
+            const auto u = static_cast<std::size_t>(c);
+            xx[u] += w * v.xx;
+            xy[u] += w * v.xy;
+            yy[u] += w * v.yy;
+        }
+    }
+    for (std::size_t c = 0; c < area.size(); ++c) {
+        const double volume = area[c] * thickness;
+        xx[c] /= volume;
+        xy[c] /= volume;
+        yy[c] /= volume;
+    }
+}
+
 // Σ_i V_i σ_i [N m]: equals Σ_bonds sym(l ⊗ f) whatever the volume convention.
 Tensor2 volume_weighted_sum(const ParticleStresses& s);
 

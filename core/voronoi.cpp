@@ -102,27 +102,12 @@ VoronoiStress voronoi_stress(const Particles& p, const Bonds& b, double thicknes
         v.cells.push_back(voronoi_cell(seeds, k, x0, y0, w, h));
         v.area[k] = polygon_area(v.cells.back());
     }
-    v.xx.assign(n, 0.0);
-    v.xy.assign(n, 0.0);
-    v.yy.assign(n, 0.0);
-    for (std::size_t k = 0; k < b.size(); ++k) {
-        if (b.state[k] != BondState::intact)
-            continue;
-        const Tensor2 t = bond_virial(b, p, k);
-        const Point2 a{p.x[b.i[k]], p.y[b.i[k]]}, e{p.x[b.j[k]], p.y[b.j[k]]};
-        for (const auto& [c, f] : segment_voronoi_fractions(a, e, seeds)) {
-            const auto u = static_cast<std::size_t>(c);
-            v.xx[u] += f * t.xx;
-            v.xy[u] += f * t.xy;
-            v.yy[u] += f * t.yy;
-        }
-    }
-    for (std::size_t c = 0; c < n; ++c) {
-        const double volume = v.area[c] * thickness;
-        v.xx[c] /= volume;
-        v.xy[c] /= volume;
-        v.yy[c] /= volume;
-    }
+    love_weber_stress(
+        p, b, thickness, v.area,
+        [&](std::int32_t i, std::int32_t j) {
+            return segment_voronoi_fractions({p.x[i], p.y[i]}, {p.x[j], p.y[j]}, seeds);
+        },
+        v.xx, v.xy, v.yy);
     return v;
 }
 

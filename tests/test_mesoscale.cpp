@@ -8,6 +8,7 @@
 #include "core/specimen.hpp"
 #include "core/stress.hpp"
 #include "test_seed.hpp"
+#include "test_support.hpp"
 
 #include <gtest/gtest.h>
 
@@ -58,17 +59,7 @@ TEST(Mesoscale, EveryBranchIsCountedExactlyOnce) {
 // Σ_c |Ω_c| e σ_c = Σ_bonds sym(l ⊗ f) = Σ_i V_i σ_i: the two scales carry the same total, on a
 // loaded random packing and for every cell size.
 TEST(Mesoscale, CellStressesSumToTheParticleStresses) {
-    auto s = cdem::config::defaults();
-    s.specimen.kind = "packing";
-    s.packing.disks = 800;
-    s.packing.growth_rate = 0.05;
-    cdem::Specimen sp = cdem::build_specimen(s);
-    cdem::test::Random rng(cdem::test::test_seed(77));
-    for (std::size_t k = 0; k < sp.particles.size(); ++k) {
-        sp.particles.x[k] += rng.uniform(-1e-7, 1e-7);
-        sp.particles.y[k] += rng.uniform(-1e-7, 1e-7);
-        sp.particles.phi[k] += rng.uniform(-1e-4, 1e-4);
-    }
+    const cdem::Specimen sp = cdem::test::loaded_packing(800, 77);
     const auto particle =
         cdem::volume_weighted_sum(cdem::particle_stresses(sp.particles, sp.bonds, thickness, 0.84));
     for (const double h : {1.0, 3.0, 7.5}) {

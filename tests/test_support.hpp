@@ -1,6 +1,10 @@
 // Helpers shared by the test files: a fresh folder per test, and a readable "contains" check.
 #pragma once
 
+#include "config/keys.hpp"
+#include "core/specimen.hpp"
+#include "test_seed.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -28,6 +32,23 @@ class TemporaryFolder {
   private:
     std::filesystem::path path_;
 };
+
+// A small seeded packing at the defaults (fast growth), its disks nudged off their rest state
+// so that every beam carries load: the fixture of the stress-sum tests.
+inline cdem::Specimen loaded_packing(std::int64_t disks, std::uint64_t seed) {
+    auto s = cdem::config::defaults();
+    s.specimen.kind = "packing";
+    s.packing.disks = disks;
+    s.packing.growth_rate = 0.05;
+    cdem::Specimen sp = cdem::build_specimen(s);
+    Random rng(test_seed(seed));
+    for (std::size_t k = 0; k < sp.particles.size(); ++k) {
+        sp.particles.x[k] += rng.uniform(-1e-7, 1e-7);
+        sp.particles.y[k] += rng.uniform(-1e-7, 1e-7);
+        sp.particles.phi[k] += rng.uniform(-1e-4, 1e-4);
+    }
+    return sp;
+}
 
 } // namespace cdem::test
 

@@ -6,6 +6,7 @@
 #include "core/stress.hpp"
 #include "core/voronoi.hpp"
 #include "test_seed.hpp"
+#include "test_support.hpp"
 
 #include <boost/polygon/voronoi.hpp>
 #include <gtest/gtest.h>
@@ -118,16 +119,8 @@ TEST(Voronoi, EveryBranchIsSharedExactlyOnce) {
 }
 
 TEST(Voronoi, CellStressesSumToTheParticleStresses) {
-    auto s = cdem::config::defaults();
-    s.specimen.kind = "packing";
-    s.packing.disks = 800;
-    s.packing.growth_rate = 0.05;
-    cdem::Specimen sp = cdem::build_specimen(s);
-    cdem::test::Random rng(cdem::test::test_seed(99));
-    for (std::size_t k = 0; k < sp.particles.size(); ++k) {
-        sp.particles.x[k] += rng.uniform(-1e-7, 1e-7);
-        sp.particles.y[k] += rng.uniform(-1e-7, 1e-7);
-    }
+    const cdem::Specimen sp = cdem::test::loaded_packing(800, 99);
+    cdem::test::Random rng(cdem::test::test_seed(100));
     const auto seeds = random_seeds(rng, 30, sp.box.width(), sp.box.height());
     const auto v = cdem::voronoi_stress(sp.particles, sp.bonds, 1.0, 0.0, 0.0, sp.box.width(),
                                         sp.box.height(), seeds);
