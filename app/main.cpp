@@ -3,8 +3,11 @@
 #include "app/progress.hpp"
 #include "config/keys.hpp"
 #include "config/load.hpp"
+#include "config/material_file.hpp"
+#include "core/calibration.hpp"
 #include "core/uniaxial_tension.hpp"
 #include "core/verification.hpp"
+#include "io/calibration_file.hpp"
 #include "io/h5.hpp"
 #include "io/packing_file.hpp"
 #include "io/run_file.hpp"
@@ -14,6 +17,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <optional>
 #include <sstream>
@@ -56,7 +60,7 @@ cdem::Specimen make_specimen(const cdem::RunSettings& s) {
         if (s.specimen.kind == "file") {
             if (s.specimen.file.empty())
                 throw BadInput("specimen.kind = \"file\" needs specimen.file, the packing to load");
-            auto loaded = cdem::io::read_packing_file(s.specimen.file, s.material.density,
+            auto loaded = cdem::io::read_packing_file(s.specimen.file, s.matrix.density,
                                                       s.specimen.thickness);
             return cdem::specimen_from_disks(std::move(loaded.particles),
                                              {0.0, 0.0, loaded.width, loaded.height}, loaded.pairs,
@@ -91,7 +95,13 @@ int run_command(const std::string& config_path, const std::string& output,
     if (json) {
         std::cout << "{\"output\": \"" << output << "\", \"disks\": " << r.disks
                   << ", \"bonds\": " << r.bonds << ", \"time_step\": " << json_number(r.time_step)
+                  << ", \"solver\": \"" << settings.loading.solver << "\""
                   << ", \"steps\": " << r.final_state.step
+                  << ", \"static_iterations\": " << r.static_iterations
+                  << ", \"loading_steps\": " << r.schedule.loading_steps
+                  << ", \"transit_time\": " << json_number(r.schedule.transit_time)
+                  << ", \"wave_speed\": " << json_number(r.schedule.wave_speed)
+                  << ", \"youngs_estimate\": " << json_number(r.schedule.youngs_estimate)
                   << ", \"youngs_modulus\": " << json_number(r.youngs_modulus)
                   << ", \"poisson_ratio\": " << json_number(r.poisson_ratio)
                   << ", \"reaction_mismatch\": " << json_number(r.reaction_mismatch)
@@ -99,15 +109,30 @@ int run_command(const std::string& config_path, const std::string& output,
                   << ", \"unbalanced_force_ratio\": " << json_number(r.unbalanced_force_ratio)
                   << ", \"relaxed\": " << (r.relaxed ? "true" : "false") << "}\n";
     } else {
-        std::printf("uniaxial tension of a %lld-disk %s, %lld bonds, %lld steps of %.4g s\n",
-                    static_cast<long long>(r.disks),
-                    settings.specimen.kind == "triangular_lattice" ? "lattice" : "packing",
-                    static_cast<long long>(r.bonds), static_cast<long long>(r.final_state.step),
-                    r.time_step);
+        const bool direct = settings.loading.solver == "static";
+        const char* kind = settings.specimen.kind == "triangular_lattice" ? "lattice" : "packing";
+        if (direct)
+            std::printf("uniaxial tension of a %lld-disk %s, %lld bonds, solved statically (%lld "
+                        "Newton corrections)\n",
+                        static_cast<long long>(r.disks), kind, static_cast<long long>(r.bonds),
+                        static_cast<long long>(r.static_iterations));
+        else
+            std::printf("uniaxial tension of a %lld-disk %s, %lld bonds, %lld steps of %.4g s "
+                        "(loading %lld steps = %g elastic transit times of %.4g s)\n",
+                        static_cast<long long>(r.disks), kind, static_cast<long long>(r.bonds),
+                        static_cast<long long>(r.final_state.step), r.time_step,
+                        static_cast<long long>(r.schedule.loading_steps),
+                        static_cast<double>(r.schedule.loading_steps) * r.time_step /
+                            r.schedule.transit_time,
+                        r.schedule.transit_time);
         std::printf("  E_M  = %.6g Pa\n  nu_M = %.6g\n", r.youngs_modulus, r.poisson_ratio);
-        std::printf("  quasi-static: reactions left/right differ by at most %.3g %% in the second "
-                    "half of the loading; kinetic/strain energy at the end %.3g\n",
-                    100.0 * r.reaction_mismatch, r.kinetic_to_strain);
+        if (direct)
+            std::printf("  equilibrium: reactions left/right balance to %.3g %%\n",
+                        100.0 * r.reaction_mismatch);
+        else
+            std::printf("  quasi-static: reactions left/right differ by at most %.3g %% in the "
+                        "second half of the loading; kinetic/strain energy at the end %.3g\n",
+                        100.0 * r.reaction_mismatch, r.kinetic_to_strain);
         if (r.relaxed)
             std::printf("  static equilibrium: unbalanced force %.3g of the load\n",
                         r.unbalanced_force_ratio);
@@ -200,8 +225,110 @@ int pack_command(const std::string& config_path, const std::string& output,
     return 0;
 }
 
-int validate_command(const std::vector<std::string>& names, bool json) {
-    const auto cases = cdem::verification_cases(cdem::config::defaults());
+int calibrate_command(const std::string& config_path, const std::string& output, std::string curves,
+                      std::string name, const std::vector<std::string>& overrides, bool json,
+                      bool quiet, const std::string& command_line) {
+    const cdem::RunSettings settings = load_settings(config_path, overrides);
+    check_output_folder(output);
+    const std::filesystem::path out(output);
+    if (curves.empty())
+        curves = std::filesystem::path(out).replace_extension(".h5").string();
+    check_output_folder(curves);
+    if (name.empty())
+        name = out.stem().string();
+    if (settings.calibration.radius_ratio_min >= settings.calibration.radius_ratio_max)
+        throw BadInput(config_path + ": calibration.radius_ratio_min = " +
+                       json_number(settings.calibration.radius_ratio_min) +
+                       " must be below calibration.radius_ratio_max = " +
+                       json_number(settings.calibration.radius_ratio_max));
+    if (!json)
+        std::fprintf(stderr,
+                     "calibrate %s: %lld packings of %lld disks, r_mu in [%g, %g] (%lld points), "
+                     "targets E = %g Pa, nu = %g, sigma_t = %g Pa\n",
+                     name.c_str(), static_cast<long long>(settings.calibration.packings),
+                     static_cast<long long>(settings.packing.disks),
+                     settings.calibration.radius_ratio_min, settings.calibration.radius_ratio_max,
+                     static_cast<long long>(settings.calibration.sweep_points),
+                     settings.calibration.youngs_modulus, settings.calibration.poisson_ratio,
+                     settings.calibration.tensile_strength);
+    const auto start = std::chrono::steady_clock::now();
+    cdem::app::ProgressBar bar("calibrate", quiet || json);
+    cdem::CalibrationResult result;
+    try {
+        result = cdem::calibrate(
+            settings, [&](std::int64_t done, std::int64_t total) { bar.update(done, total); });
+    } catch (const cdem::LayoutError& e) {
+        throw BadInput(std::string("[fibres]: ") + e.what());
+    }
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    // The curves first: they are kept even when the inversion failed.
+    try {
+        cdem::io::write_calibration_file(curves, cdem::config::to_toml(settings, false), result);
+    } catch (const std::exception& e) {
+        std::cerr << "error: writing " << curves << ": " << e.what() << "\n";
+        return 1;
+    }
+    const cdem::config::MaterialRecord record{name,    command_line, curves,
+                                              seconds, &settings,    &result};
+    if (!result.ok) {
+        std::cerr << "error: calibration of " << name << " failed: " << result.failure
+                  << "\n  the curves are in " << curves << "; " << output << " was not written\n";
+        if (json)
+            std::cout << cdem::config::material_json(record) << "\n";
+        return 1;
+    }
+    {
+        const std::string partial = output + ".partial";
+        std::ofstream file(partial);
+        file << cdem::config::material_toml(record);
+        file.close();
+        if (!file) {
+            std::cerr << "error: cannot write " << output << "\n";
+            return 1;
+        }
+        std::filesystem::rename(partial, output);
+    }
+    if (json) {
+        std::cout << cdem::config::material_json(record) << "\n";
+        return 0;
+    }
+    const auto& r = result;
+    std::printf("calibrated %s in %.1f s over %zu packings\n", name.c_str(), seconds,
+                r.packings.size());
+    std::printf("  beam_radius_ratio r_mu = %.6g\n  beam_modulus E_mu      = %.6g Pa\n",
+                r.radius_ratio, r.beam_modulus);
+    if (settings.calibration.tensile_strength > 0.0)
+        std::printf("  strength sigma_f^mu    = %.6g Pa\n", r.strength);
+    std::printf("  achieved (mean +- std): E_M = %.6g +- %.3g Pa (target %.6g), nu_M = %.4f +- "
+                "%.4f (target %.4f)\n",
+                r.youngs_modulus.mean, r.youngs_modulus.std, settings.calibration.youngs_modulus,
+                r.poisson_ratio.mean, r.poisson_ratio.std, settings.calibration.poisson_ratio);
+    std::printf("  affine fit:             E_M = %.6g +- %.3g Pa, nu_M = %.4f +- %.4f\n",
+                r.youngs_modulus_affine.mean, r.youngs_modulus_affine.std,
+                r.poisson_ratio_affine.mean, r.poisson_ratio_affine.std);
+    if (settings.calibration.tensile_strength > 0.0)
+        std::printf("  strength at first failure: %.6g +- %.3g Pa (target %.6g)\n",
+                    r.tensile_strength.mean, r.tensile_strength.std,
+                    settings.calibration.tensile_strength);
+    std::printf("  written: %s, curves in %s\n", output.c_str(), curves.c_str());
+    return 0;
+}
+
+// The shipped calibrations --full verifies: each calibration config with its material file.
+constexpr const char* shipped_materials[] = {"alumina", "aluminium"};
+
+int validate_command(const std::vector<std::string>& names, bool json, bool full) {
+    cdem::VerificationOptions options;
+    options.full = full;
+    const bool wants_calibration =
+        names.empty() || std::find(names.begin(), names.end(), "calibration") != names.end();
+    if (full && wants_calibration)
+        for (const char* material : shipped_materials)
+            options.calibrated.push_back(load_settings(
+                std::string("configs/calibration/") + material + ".toml",
+                {std::string("matrix.file=configs/materials/") + material + ".toml"}));
+    const auto cases = cdem::verification_cases(cdem::config::defaults(), options);
     std::vector<const cdem::VerificationCase*> chosen;
     for (const auto& n : names) {
         const auto it =
@@ -283,6 +410,25 @@ int main(int argc, char** argv) {
     pack->add_option("--set", pack_overrides, "override a config key")->take_all();
     pack->add_flag("--json", pack_json, "print the quality report as JSON");
 
+    auto* calibrate = app.add_subcommand(
+        "calibrate", "Calibrate a phase's beam parameters (r_mu, E_mu, sigma_f^mu) to target E, "
+                     "nu and tensile strength over K packings (MODEL.md §5); writes a material "
+                     "file that runs load with [matrix] file = ..., and the curves f, g to HDF5");
+    std::string calibrate_config, calibrate_output, calibrate_curves, calibrate_name;
+    std::vector<std::string> calibrate_overrides;
+    bool calibrate_json = false, calibrate_quiet = false;
+    calibrate->add_option("config", calibrate_config, "TOML config ([calibration], [packing])")
+        ->required()
+        ->check(CLI::ExistingFile);
+    calibrate->add_option("-o,--output", calibrate_output, "material file to write (TOML)")
+        ->required();
+    calibrate->add_option("--curves", calibrate_curves,
+                          "HDF5 file for the curves (default: the output with extension .h5)");
+    calibrate->add_option("--name", calibrate_name, "material name (default: the output's stem)");
+    calibrate->add_option("--set", calibrate_overrides, "override a config key")->take_all();
+    calibrate->add_flag("--json", calibrate_json, "print the result as JSON");
+    calibrate->add_flag("-q,--quiet", calibrate_quiet, "no progress bar");
+
     auto* validate = app.add_subcommand(
         "validate", "Run the analytic verification cases and compare with their references");
     std::vector<std::string> names;
@@ -291,6 +437,11 @@ int main(int argc, char** argv) {
     validate->add_flag("--json", validate_json, "print a JSON list of results");
     bool list = false;
     validate->add_flag("--list", list, "list the cases and exit");
+    bool full = false;
+    validate->add_flag("--full", full,
+                       "the issue's full sizes (10^4-disk packings; the shipped materials of "
+                       "configs/materials/, run from the repository root) instead of CI's "
+                       "reduced ones");
 
     auto* config = app.add_subcommand("config", "Show configuration keys");
     bool show_defaults = false;
@@ -311,13 +462,21 @@ int main(int argc, char** argv) {
             return run_command(config_path, output, overrides, json, quiet);
         if (*pack)
             return pack_command(pack_config, pack_output, pack_overrides, pack_seed, pack_json);
+        if (*calibrate) {
+            std::string command_line = "cdem";
+            for (int a = 1; a < argc; ++a)
+                command_line += std::string(" ") + argv[a];
+            return calibrate_command(calibrate_config, calibrate_output, calibrate_curves,
+                                     calibrate_name, calibrate_overrides, calibrate_json,
+                                     calibrate_quiet, command_line);
+        }
         if (*validate) {
             if (list) {
                 for (const auto& c : cdem::verification_cases(cdem::config::defaults()))
                     std::printf("%-18s %s\n", c.name.c_str(), c.description.c_str());
                 return 0;
             }
-            return validate_command(names, validate_json);
+            return validate_command(names, validate_json, full);
         }
         if (*config) {
             if (!check_path.empty()) {

@@ -4,3 +4,7 @@
 # bench/results/<machine>-packing.csv.
 add_executable(cdem_bench core_bench.cpp packing_bench.cpp)
 target_link_libraries(cdem_bench PRIVATE cdem_config Boost::headers benchmark::benchmark)
+# The contact family (contact_bench.cpp): its own executable, because its counters differ from
+# cdem_bench's and the CSV reporter of scripts/bench.sh aborts on unseen counters.
+add_executable(cdem_contact_bench contact_bench.cpp)
+target_link_libraries(cdem_contact_bench PRIVATE cdem_core Boost::headers benchmark::benchmark)

@@ -78,10 +78,10 @@ const Lattice& loaded_lattice(std::int64_t columns, std::int64_t rows) {
         const cdem::RunSettings s = tension_settings(columns, rows);
         slot = std::make_unique<Lattice>();
         slot->particles = cdem::triangular_lattice(
-            {columns, rows, s.specimen.disk_radius, s.material.density, s.specimen.thickness});
+            {columns, rows, s.specimen.disk_radius, s.matrix.density, s.specimen.thickness});
         const double max_gap = s.bonding.gap_tolerance * cdem::mean_radius(slot->particles);
         cdem::add_beams(slot->particles, cdem::close_pairs(slot->particles, max_gap),
-                        {s.material.beam_modulus, s.material.beam_radius_ratio}, slot->bonds);
+                        {s.matrix.beam_modulus, s.matrix.beam_radius_ratio}, slot->bonds);
         perturb(slot->particles, lattice_seed);
     }
     return *slot;

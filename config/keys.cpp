@@ -75,9 +75,39 @@ Key choice(std::string path, std::string* field, std::string value, std::string 
 }
 } // namespace
 
+namespace {
+struct PhaseDefaults {
+    double density, modulus, radius_ratio, strength;
+    std::string what;
+};
+
+// The keys of one phase's material (MODEL.md §3, §5): inline values, or a material file written
+// by `cdem calibrate` whose [material] table fills them (config/load.cpp), explicit keys winning.
+std::vector<Key> phase_keys(const std::string& phase, MaterialSettings& m, const PhaseDefaults& d) {
+    return {
+        text(phase + ".file", &m.file, "",
+             d.what + ". A material file written by `cdem calibrate` (relative to the config "
+                      "file); its [material] table sets the keys below unless they are given here"),
+        number(phase + ".density", &m.density, d.density, "kg/m^3", "density rho of the disks",
+               above(0.0)),
+        number(phase + ".beam_modulus", &m.beam_modulus, d.modulus, "Pa",
+               "Young's modulus E_mu of the beams: a micro parameter, which calibration maps to "
+               "E_M",
+               above(0.0)),
+        number(phase + ".beam_radius_ratio", &m.beam_radius_ratio, d.radius_ratio, "1",
+               "beam radius r_mu over the mean radius of its two disks (MODEL.md §3)",
+               open_closed(0.0, 2.0)),
+        number(phase + ".strength", &m.strength, d.strength, "Pa",
+               "sigma_f^mu: a disk fails when its particle sigma_h exceeds it (RDEF, MODEL.md §7); "
+               "set by calibration; 0: never fails",
+               at_least(0.0)),
+    };
+}
+} // namespace
+
 std::vector<Key> declare_keys(RunSettings& s) {
     using std::int64_t;
-    return {
+    std::vector<Key> keys{
         // [specimen] -----------------------------------------------------------------------
         choice("specimen.kind", &s.specimen.kind, "triangular_lattice",
                "specimen builder: a regular triangular lattice of equal disks in contact, a "
@@ -156,15 +186,18 @@ std::vector<Key> declare_keys(RunSettings& s) {
                between(1, 1e10)),
         number("fibres.seed", &s.fibres.seed, int64_t{1}, "-",
                "seed of the fibre layout stream, independent of packing.seed", between(0, 9e18)),
-        // [material] -----------------------------------------------------------------------
-        number("material.density", &s.material.density, 3950.0, "kg/m^3",
-               "density rho of the disks (alumina, MODEL.md §5)", above(0.0)),
-        number("material.beam_modulus", &s.material.beam_modulus, 370e9, "Pa",
-               "Young's modulus E_mu of the beams (a micro parameter: calibration maps it to E_M)",
-               above(0.0)),
-        number("material.beam_radius_ratio", &s.material.beam_radius_ratio, 1.0, "1",
-               "beam radius r_mu over the mean radius of its two disks (MODEL.md §3)",
-               open_closed(0.0, 2.0)),
+    };
+    for (auto& key : phase_keys("matrix", s.matrix,
+                                {3950.0, 370e9, 1.0, 0.0,
+                                 "the matrix: alumina by default (MODEL.md §5); disks outside "
+                                 "fibres and beams between them"}))
+        keys.push_back(std::move(key));
+    for (auto& key : phase_keys("fibre", s.fibre,
+                                {2700.0, 70e9, 1.0, 0.0,
+                                 "the fibres: aluminium by default, never failing (MODEL.md §5, "
+                                 "§7); disks inside fibre circles and beams between them"}))
+        keys.push_back(std::move(key));
+    const std::vector<Key> after{
         // [bonding] ------------------------------------------------------------------------
         number("bonding.gap_tolerance", &s.bonding.gap_tolerance, 1e-6, "1",
                "pairs with gap <= gap_tolerance * mean radius are bonded (MODEL.md §2); "
@@ -193,16 +226,45 @@ std::vector<Key> declare_keys(RunSettings& s) {
                "a disk belongs to an edge's set when its rim is within depth of that edge",
                between(0.0, 10.0)),
         // [loading] ------------------------------------------------------------------------
+        choice("loading.solver", &s.loading.solver, "dynamic",
+               "dynamic: explicit damped dynamics through the loading and relaxation (the "
+               "solver of failure runs); static: the elastic equilibrium at the final strain, "
+               "solved directly (sparse LDL^T and modified Newton to loading.relax_tolerance), "
+               "what calibration uses (MODEL.md §5)",
+               {"dynamic", "static"}),
         number("loading.strain", &s.loading.strain, 1e-4, "1",
                "nominal strain imposed on the right edge at the end of the loading",
                open_closed(0.0, 0.1)),
-        number("loading.steps", &s.loading.steps, int64_t{20000}, "steps",
-               "time steps of the loading phase (sets the loading rate)", between(1, 1e10)),
-        number("loading.ramp_fraction", &s.loading.ramp_fraction, 0.2, "1",
-               "share of the loading spent accelerating from rest (and decelerating to rest)",
+        number("loading.duration", &s.loading.duration, 30.0, "transit times",
+               "length of the loading phase, which sets the loading rate, in elastic transit "
+               "times T = L/c: L the specimen length along the load, c = sqrt(E_est/rho_eff) with "
+               "E_est the affine (Voigt) modulus of the bonds along the load and rho_eff the disk "
+               "mass over the bounding box (core/uniaxial_tension.hpp); the loading lasts "
+               "ceil(duration T / time step) steps, so they grow with the specimen. The default "
+               "keeps the reactions on opposite edges within 0.4 % of each other (MODEL.md §4 asks "
+               "2 %) for lattices and packings of 1e3..1e4 disks (scripts/loading_rate.py)",
+               above(0.0)),
+        number("loading.steps", &s.loading.steps, int64_t{0}, "steps",
+               "0: the loading lasts loading.duration; > 0: it lasts this many time steps instead "
+               "(an explicit loading rate, whatever the specimen)",
+               between(0, 1e10)),
+        number("loading.ramp_fraction", &s.loading.ramp_fraction, 0.5, "1",
+               "share of the loading spent accelerating from rest (and as much decelerating to "
+               "rest); 0.5: no cruise, the velocity rises and falls in one bump",
                between(0.0, 0.5)),
-        number("loading.relax_steps", &s.loading.relax_steps, int64_t{100000}, "steps",
-               "most time steps held at the final displacement before E_M and nu_M are read",
+        choice("loading.ramp_shape", &s.loading.ramp_shape, "smooth",
+               "velocity ramps: smooth (the acceleration rises and falls as 1 - cos, so it has no "
+               "jump and excites the specimen's elastic vibrations far less) or linear (constant "
+               "acceleration: a trapezoidal velocity); both cruise at the same speed",
+               {"smooth", "linear"}),
+        number("loading.relax_duration", &s.loading.relax_duration, 200.0, "transit times",
+               "longest hold at the final displacement before E_M and nu_M are read, in elastic "
+               "transit times (see loading.duration); packings need 50..90 to reach "
+               "relax_tolerance 1e-8, lattices 20..30; 0: no relaxation",
+               at_least(0.0)),
+        number("loading.relax_steps", &s.loading.relax_steps, int64_t{0}, "steps",
+               "0: the hold lasts at most loading.relax_duration; > 0: at most this many time "
+               "steps instead",
                between(0, 1e10)),
         number("loading.relax_tolerance", &s.loading.relax_tolerance, 1e-8, "1",
                "the relaxation ends when the norm of the unbalanced forces on free disks over the "
@@ -210,12 +272,59 @@ std::vector<Key> declare_keys(RunSettings& s) {
                open_closed(0.0, 1.0)),
         number("loading.record_every", &s.loading.record_every, int64_t{100}, "steps",
                "steps between two samples of the load-displacement curve", between(1, 1e10)),
+        // [calibration] --------------------------------------------------------------------
+        number("calibration.youngs_modulus", &s.calibration.youngs_modulus, 370e9, "Pa",
+               "target macro Young's modulus E_M, read as a plane-stress modulus (alumina, "
+               "MODEL.md §5)",
+               above(0.0)),
+        number("calibration.poisson_ratio", &s.calibration.poisson_ratio, 0.22, "1",
+               "target macro Poisson ratio nu_M (plane stress)", open_closed(-1.0, 1.0)),
+        number("calibration.tensile_strength", &s.calibration.tensile_strength, 300e6, "Pa",
+               "target tensile strength: the macro stress at the first RDEF failure in uniaxial "
+               "tension (MODEL.md §5 step 3, §7); 0: the phase never fails (fibres)",
+               at_least(0.0)),
+        number("calibration.radius_ratio_min", &s.calibration.radius_ratio_min, 0.1, "1",
+               "smallest beam radius ratio r_mu of the sweep", open_closed(0.0, 2.0)),
+        number("calibration.radius_ratio_max", &s.calibration.radius_ratio_max, 1.2, "1",
+               "largest beam radius ratio r_mu of the sweep", open_closed(0.0, 2.0)),
+        number("calibration.sweep_points", &s.calibration.sweep_points, int64_t{12}, "points",
+               "evenly spaced r_mu values of the sweep that draws the curves f and g",
+               between(2, 1000)),
+        number("calibration.packings", &s.calibration.packings, int64_t{5}, "packings",
+               "K packings of the [packing] statistics every point is measured on",
+               between(1, 10000)),
+        number("calibration.seed", &s.calibration.seed, int64_t{1}, "-",
+               "base seed of the calibration packings (stream calibration.packing); packings "
+               "from index K on are the fresh ones that verify the result",
+               between(0, 9e18)),
+        choice("calibration.strain_measure", &s.calibration.strain_measure, "boundary",
+               "macro strains from the mean displacements of the boundary sets, or from a "
+               "least-squares affine fit of all displacements (MODEL.md §5 step 1)",
+               {"boundary", "affine"}),
+        number("calibration.poisson_tolerance", &s.calibration.poisson_tolerance, 1e-3, "1",
+               "the refinement of r_mu stops when |mean g(r_mu) - nu| falls below this",
+               open_closed(0.0, 1.0)),
+        number("calibration.refine_iterations", &s.calibration.refine_iterations, int64_t{8},
+               "iterations", "most regula-falsi refinements of r_mu after the sweep",
+               between(0, 100)),
         // [stress] -------------------------------------------------------------------------
         number("stress.grid_cell", &s.stress.grid_cell, 5.0, "mean diameters",
                "side h of the square cells of the mesoscale Love-Weber stress written with a "
                "run's final frame (MODEL.md §6)",
                between(0.5, 1e4)),
+        choice("stress.particle_volume", &s.stress.particle_volume, "compacity",
+               "volume V_i = Omega_i e of the particle stresses (MODEL.md §6): Omega_i = pi R_i^2 "
+               "/ phi with phi the compacity of the bounding box, or the radical (power-diagram) "
+               "Voronoi cell of disk i clipped to the bounding box of the final frame",
+               {"compacity", "voronoi"}),
+        number("stress.voronoi_cell", &s.stress.voronoi_cell, 10.0, "mean diameters",
+               "spacing of the coarse seeds of the mesoscale Love-Weber stress on Voronoi cells "
+               "written with a run's final frame: a triangular lattice fitted to the bounding "
+               "box, so hexagonal cells (MODEL.md §6)",
+               between(1.0, 1e4)),
     };
+    keys.insert(keys.end(), after.begin(), after.end());
+    return keys;
 }
 
 RunSettings defaults() {

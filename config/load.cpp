@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <fstream>
 #include <sstream>
+#include <tuple>
 
 namespace cdem::config {
 
@@ -197,15 +198,73 @@ void apply_override(const std::string& assignment, const std::vector<Key>& keys)
     assign(*key, *parsed.get("v"), source);
 }
 
+// The [material] table of a material file (written by `cdem calibrate`) onto the keys of
+// `phase`; its other tables (the calibration record) are provenance and are not read.
+void apply_material_file(const std::filesystem::path& file, const std::string& phase,
+                         const std::string& named_by, const std::vector<Key>& keys) {
+    std::ifstream in(file, std::ios::binary);
+    if (!in)
+        throw ConfigError(named_by + ": cannot open the material file " + file.string() +
+                          " (written by `cdem calibrate`; a relative path is taken from the "
+                          "config file's folder)");
+    std::ostringstream text;
+    text << in.rdbuf();
+    const std::string source = file.string();
+    const toml::table table = parse(text.str(), source);
+    const toml::node* material = table.get("material");
+    if (!material || !material->is_table())
+        throw ConfigError(source + ": a material file needs a [material] table (density, "
+                                   "beam_modulus, beam_radius_ratio, strength), as `cdem "
+                                   "calibrate` writes");
+    for (const auto& [name, node] : *material->as_table())
+        if (name.str() == "file")
+            throw ConfigError(where(source, name.source()) +
+                              ": 'file' is not accepted in a material file's [material] table");
+    apply_table(*material->as_table(), phase, source, keys);
+}
+
+bool overridden(const std::vector<std::string>& overrides, const std::string& path) {
+    return std::any_of(overrides.begin(), overrides.end(),
+                       [&](const std::string& o) { return o.rfind(path + "=", 0) == 0; });
+}
+
 } // namespace
 
 RunSettings load_text(std::string_view text, std::string_view source,
-                      const std::vector<std::string>& overrides) {
+                      const std::vector<std::string>& overrides,
+                      const std::filesystem::path& base) {
+    const toml::table table = parse(text, source);
+    // Which material files are asked for: the config and the overrides, read once for that.
+    RunSettings probe = defaults();
+    {
+        const auto probe_keys = declare_keys(probe);
+        apply_table(table, "", source, probe_keys);
+        for (const auto& o : overrides)
+            apply_override(o, probe_keys);
+    }
+    // Then the layers, lowest first: defaults, material files, the config, the overrides.
     RunSettings s = defaults();
     const auto keys = declare_keys(s);
-    apply_table(parse(text, source), "", source, keys);
+    std::vector<std::pair<std::string*, std::string>> resolved_files;
+    for (auto [phase, probed, field] :
+         {std::tuple{"matrix", &probe.matrix, &s.matrix}, {"fibre", &probe.fibre, &s.fibre}}) {
+        if (probed->file.empty())
+            continue;
+        const std::string path = std::string(phase) + ".file";
+        // A path from --set is the shell's, relative to the working directory; one from the
+        // config file is relative to that file.
+        std::filesystem::path file(probed->file);
+        if (file.is_relative() && !overridden(overrides, path))
+            file = base / file;
+        file = file.lexically_normal();
+        apply_material_file(file, phase, std::string(source) + ": " + path, keys);
+        resolved_files.emplace_back(&field->file, file.generic_string());
+    }
+    apply_table(table, "", source, keys);
     for (const auto& o : overrides)
         apply_override(o, keys);
+    for (auto& [field, file] : resolved_files)
+        *field = file;
     return s;
 }
 
@@ -216,7 +275,7 @@ RunSettings load_file(const std::filesystem::path& file,
         throw ConfigError(file.string() + ": cannot open the config file");
     std::ostringstream text;
     text << in.rdbuf();
-    return load_text(text.str(), file.string(), overrides);
+    return load_text(text.str(), file.string(), overrides, file.parent_path());
 }
 
 } // namespace cdem::config

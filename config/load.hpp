@@ -21,8 +21,15 @@ class ConfigError : public std::runtime_error {
 // Defaults, then the file's keys, then the overrides in order.
 RunSettings load_file(const std::filesystem::path& file,
                       const std::vector<std::string>& overrides = {});
-// The same from text; `source` names it in messages.
+// The same from text; `source` names it in messages, `base` is the folder relative material
+// file paths are taken from.
+//
+// Material files: when [matrix] or [fibre] sets `file`, the [material] table of that file (as
+// `cdem calibrate` writes it) is applied first, so keys given in the config or by --set win. The
+// resolved settings keep the file's path (normalised, relative to the working directory when
+// `base` is).
 RunSettings load_text(std::string_view text, std::string_view source,
-                      const std::vector<std::string>& overrides = {});
+                      const std::vector<std::string>& overrides = {},
+                      const std::filesystem::path& base = {});
 
 } // namespace cdem::config

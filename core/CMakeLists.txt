@@ -1,15 +1,21 @@
 add_library(cdem_core
   boundary.cpp
+  calibration.cpp
   bonding.cpp
   lattice.cpp
   mesoscale.cpp
   geometry.cpp
+  hole_concentration.cpp
+  interface.cpp
   packing.cpp
   specimen.cpp
+  static_solve.cpp
   stress.cpp
   step.cpp
   uniaxial_tension.cpp
   verification.cpp
-  voronoi.cpp)
+  voronoi.cpp
+  contact.cpp
+  tools.cpp)
 target_include_directories(cdem_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(cdem_core PUBLIC cdem_flags Boost::headers)
+target_link_libraries(cdem_core PUBLIC cdem_flags Boost::headers Eigen3::Eigen OpenMP::OpenMP_CXX)

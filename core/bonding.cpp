@@ -22,18 +22,23 @@ std::vector<Pair> close_pairs_brute_force(const Particles& p, double max_gap) {
     return pairs;
 }
 
+DiskExtent disk_extent(const Particles& p) {
+    DiskExtent e{p.x[0], p.x[0], p.y[0], p.y[0], 0.0};
+    for (std::size_t k = 0; k < p.size(); ++k) {
+        e.xmin = std::min(e.xmin, p.x[k]);
+        e.xmax = std::max(e.xmax, p.x[k]);
+        e.ymin = std::min(e.ymin, p.y[k]);
+        e.ymax = std::max(e.ymax, p.y[k]);
+        e.rmax = std::max(e.rmax, p.radius[k]);
+    }
+    return e;
+}
+
 std::vector<Pair> close_pairs(const Particles& p, double max_gap) {
     const std::size_t n = p.size();
     if (n < 2)
         return {};
-    double xmin = p.x[0], xmax = p.x[0], ymin = p.y[0], ymax = p.y[0], rmax = 0.0;
-    for (std::size_t k = 0; k < n; ++k) {
-        xmin = std::min(xmin, p.x[k]);
-        xmax = std::max(xmax, p.x[k]);
-        ymin = std::min(ymin, p.y[k]);
-        ymax = std::max(ymax, p.y[k]);
-        rmax = std::max(rmax, p.radius[k]);
-    }
+    const auto [xmin, xmax, ymin, ymax, rmax] = disk_extent(p);
     const double cell = 2.0 * rmax + std::max(max_gap, 0.0);
     const auto nx = static_cast<std::int64_t>((xmax - xmin) / cell) + 1;
     const auto ny = static_cast<std::int64_t>((ymax - ymin) / cell) + 1;
@@ -79,9 +84,11 @@ std::vector<Pair> close_pairs(const Particles& p, double max_gap) {
     return pairs;
 }
 
-void add_beams(const Particles& p, const std::vector<Pair>& pairs, const BeamMaterial& material,
+void add_beams(const Particles& p, const std::vector<Pair>& pairs, const FamilyMaterials& materials,
                Bonds& bonds) {
     for (const auto& [i, j] : pairs) {
+        const BondFamily family = family_of(p.phase[i], p.phase[j]);
+        const BeamMaterial& material = materials.of(family);
         const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
         const double length = std::sqrt(dx * dx + dy * dy);
         const auto section = circular_section(material.radius_ratio, p.radius[i], p.radius[j]);
@@ -96,7 +103,10 @@ void add_beams(const Particles& p, const std::vector<Pair>& pairs, const BeamMat
         bonds.second_moment.push_back(section.second_moment);
         bonds.modulus.push_back(material.modulus);
         bonds.state.push_back(BondState::intact);
-        bonds.family.push_back(family_of(p.phase[i], p.phase[j]));
+        bonds.family.push_back(family);
+        bonds.damage.push_back(0.0);
+        bonds.kappa.push_back(0.0);
+        bonds.dissipated.push_back(0.0);
     }
 }
 

@@ -19,6 +19,12 @@ std::vector<Pair> close_pairs(const Particles& p, double max_gap);
 // The same by brute force, O(N²): the reference the cell list is tested against.
 std::vector<Pair> close_pairs_brute_force(const Particles& p, double max_gap);
 
+// The disks' centre bounding box and largest radius: what a uniform cell list is sized by.
+struct DiskExtent {
+    double xmin, xmax, ymin, ymax, rmax;
+};
+DiskExtent disk_extent(const Particles& p); // p non-empty
+
 struct BeamMaterial {
     double modulus;      // E_μ
     double radius_ratio; // r̃_μ
@@ -30,10 +36,32 @@ inline BondFamily family_of(Phase a, Phase b) {
     return a == Phase::fibre ? BondFamily::fibre : BondFamily::matrix;
 }
 
+// The beam material of each bond family.
+struct FamilyMaterials {
+    FamilyMaterials(BeamMaterial m, BeamMaterial f, BeamMaterial i)
+        : matrix(m), fibre(f), interface(i) {}
+    BeamMaterial matrix, fibre, interface;
+    [[nodiscard]] const BeamMaterial& of(BondFamily f) const {
+        return f == BondFamily::matrix ? matrix : f == BondFamily::fibre ? fibre : interface;
+    }
+};
+
+// MODEL.md §7 default interface beam: E_int = 2 E_m E_f / (E_m + E_f) (the harmonic mean, two
+// half-beams in series), with the matrix's r̃.
+inline BeamMaterial default_interface(const BeamMaterial& matrix, const BeamMaterial& fibre) {
+    return {2.0 * matrix.modulus * fibre.modulus / (matrix.modulus + fibre.modulus),
+            matrix.radius_ratio};
+}
+
 // Appends one intact beam per pair (family from the phases of its disks): L0 the current centre
 // distance, α0 the current chord direction, φ0 the current rotations, section per MODEL.md §3.
-void add_beams(const Particles& p, const std::vector<Pair>& pairs, const BeamMaterial& material,
+void add_beams(const Particles& p, const std::vector<Pair>& pairs, const FamilyMaterials& materials,
                Bonds& bonds);
+// Every family of one material (homogeneous specimens, tests).
+inline void add_beams(const Particles& p, const std::vector<Pair>& pairs,
+                      const BeamMaterial& material, Bonds& bonds) {
+    add_beams(p, pairs, FamilyMaterials{material, material, material}, bonds);
+}
 
 double mean_radius(const Particles& p);
 

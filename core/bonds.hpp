@@ -26,6 +26,12 @@ struct Bonds {
     std::vector<double> modulus;       // E_μ [Pa]
     std::vector<BondState> state;
     std::vector<BondFamily> family;
+    // interface damage (MODEL.md §7, core/interface.hpp): zero at creation, and stays zero for
+    // the families other than interface
+    std::vector<double> damage;     // D ∈ [0, 1], never decreases
+    std::vector<double> kappa;      // κ: largest equivalent opening δ_eq reached so far [m]
+    std::vector<double> dissipated; // energy dissipated by debonding so far [J], incl. the
+                                    // strain energy released when the interface law breaks it
 
     [[nodiscard]] std::size_t size() const { return i.size(); }
 };

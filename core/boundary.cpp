@@ -1,7 +1,9 @@
 #include "boundary.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
+#include <numbers>
 
 namespace cdem {
 
@@ -10,16 +12,31 @@ double motion_fraction(const BoundaryMotion& m, double t) {
         return 1.0;
     if (t <= 0.0)
         return 0.0;
-    // Trapezoidal velocity with ramps of length r·T: peak velocity v satisfies v (T − r T) = 1.
+    // Ramps of length r·T, each covering v t_r/2: the cruise velocity v satisfies v (T − r T) = 1.
     const double T = m.duration;
     const double tr = std::clamp(m.ramp_fraction, 0.0, 0.5) * T;
     const double v = 1.0 / (T - tr);
+    // Distance covered from rest after a time s < t_r of ramp.
+    auto ramp = [&](double s) {
+        if (m.ramp == RampShape::linear)
+            return 0.5 * v * s * s / tr;
+        // ∫ v (u − sin(2πu)/2π) = v t_r (u² − (sin(πu)/π)²)/2 = v t_r g (2u − g)/2 with
+        // g = u − sin(πu)/π, summed as its series where the difference would cancel.
+        constexpr double pi = std::numbers::pi;
+        const double u = s / tr;
+        double g;
+        if (u < 1e-2) {
+            const double p2 = pi * pi * u * u;
+            g = u * p2 / 6.0 * (1.0 - p2 / 20.0 * (1.0 - p2 / 42.0 * (1.0 - p2 / 72.0)));
+        } else {
+            g = u - std::sin(pi * u) / pi;
+        }
+        return 0.5 * v * tr * g * (2.0 * u - g);
+    };
     if (tr > 0.0 && t < tr)
-        return 0.5 * v * t * t / tr;
-    if (tr > 0.0 && t > T - tr) {
-        const double s = T - t;
-        return 1.0 - 0.5 * v * s * s / tr;
-    }
+        return ramp(t);
+    if (tr > 0.0 && t > T - tr)
+        return 1.0 - ramp(T - t);
     return v * (t - 0.5 * tr);
 }
 

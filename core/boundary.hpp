@@ -10,13 +10,21 @@
 
 namespace cdem {
 
-// Displacement history of a set's held translational DOFs: a trapezoidal velocity profile that
-// accelerates from rest over ramp_fraction·duration, cruises, decelerates and stops exactly at
-// (ux, uy) at t = duration, then holds. Zero (ux, uy) holds the set fixed.
+// How the velocity rises from rest over a ramp of length t_r (and falls back to rest, mirrored):
+// linear: constant acceleration, v = v_c u with u = t/t_r (the trapezoidal velocity profile);
+// smooth: acceleration ∝ 1 − cos 2πu, v = v_c (u − sin(2πu)/2π), so acceleration and jerk are
+// continuous too. A ramp excites the elastic modes of period P by about (P/t_r)^k, k = 1 for linear
+// and 3 for smooth. Both cover v_c t_r/2 over a ramp, so the cruise speed v_c is the same.
+enum class RampShape { linear, smooth };
+
+// Displacement history of a set's held translational DOFs: accelerates from rest over
+// ramp_fraction·duration, cruises, decelerates and stops exactly at (ux, uy) at t = duration,
+// then holds. Zero (ux, uy) holds the set fixed.
 struct BoundaryMotion {
     double ux = 0.0, uy = 0.0;
     double duration = 0.0;
     double ramp_fraction = 0.0;
+    RampShape ramp = RampShape::linear;
 };
 
 // Fraction in [0, 1] of the final displacement reached at time t.

@@ -2,7 +2,7 @@
 // σ_c = 1/(|Ω_c| e) Σ_{bonds} w_c sym(l ⊗ f), with l the branch vector x_j − x_i, f the force on
 // i, and w_c the fraction of the branch that lies in c — so a bond crossing cells is shared, and
 // over all cells every branch is counted exactly once: Σ_c |Ω_c| e σ_c = Σ_bonds sym(l ⊗ f).
-// (Voronoi cells of coarse seeds, the other tessellation of the issue, are still to come.)
+// Voronoi cells of coarse seeds, the other tessellation of the scale study, are in voronoi.hpp.
 #pragma once
 
 #include "bonds.hpp"

@@ -15,6 +15,9 @@ inline constexpr std::string_view packing_radii = "packing.radii";
 inline constexpr std::string_view packing_positions = "packing.positions";
 inline constexpr std::string_view packing_velocities = "packing.velocities";
 inline constexpr std::string_view fibre_layout = "fibre_layout";
+// packing.seed of the k-th calibration packing (and of the fresh packings that verify it, from
+// index calibration.packings on).
+inline constexpr std::string_view calibration_packing = "calibration.packing";
 
 // SplitMix64's finaliser: a bijection of 64-bit words with full avalanche.
 constexpr std::uint64_t splitmix64(std::uint64_t x) {

@@ -16,10 +16,14 @@ struct SpecimenSettings {
     double thickness;   // e [m], MODEL.md §1
 };
 
+// A phase's micro parameters (MODEL.md §3, §5, §7): what `cdem calibrate` writes to a material
+// file and what `[matrix] file = ...` / `[fibre] file = ...` read back.
 struct MaterialSettings {
+    std::string file;         // material file the other fields were read from ("": inline)
     double density;           // ρ [kg/m³]
     double beam_modulus;      // E_μ [Pa]
     double beam_radius_ratio; // r̃_μ [-], MODEL.md §3
+    double strength;          // σ_f^μ [Pa]: RDEF threshold on the particle σ_h (matrix only)
 };
 
 // Lubachevsky–Stillinger packing (MODEL.md §2), in reduced units where R̄ = 1 and kT = 1.
@@ -73,6 +77,8 @@ struct SolverSettings {
 
 struct StressSettings {
     double grid_cell; // side h of the Love–Weber grid cells, in mean disk diameters (MODEL.md §6)
+    std::string particle_volume; // Ω_i of the particle stresses: "compacity" or "voronoi"
+    double voronoi_cell;         // spacing of the coarse Voronoi seeds, in mean disk diameters
 };
 
 struct BoundarySettings {
@@ -80,12 +86,31 @@ struct BoundarySettings {
 };
 
 struct LoadingSettings {
+    std::string solver;        // "dynamic" (explicit, damped) or "static" (core/static_solve.hpp)
     double strain;             // imposed nominal strain ε_xx at the end of loading
-    std::int64_t steps;        // steps of the loading phase
+    double duration;           // loading phase in elastic transit times T = L/c (MODEL.md §4)
+    std::int64_t steps;        // > 0: steps of the loading phase, overriding duration
     double ramp_fraction;      // share of the loading spent accelerating (and decelerating)
-    std::int64_t relax_steps;  // most steps held at the final displacement
+    std::string ramp_shape;    // "smooth" or "linear" velocity ramps (core/boundary.hpp)
+    double relax_duration;     // most time held at the final displacement, in transit times
+    std::int64_t relax_steps;  // > 0: most steps held, overriding relax_duration
     double relax_tolerance;    // relaxation ends when the unbalanced force ratio falls below
     std::int64_t record_every; // steps between two samples of the curve
+};
+
+// Calibration of the beam parameters to macro targets (MODEL.md §5): read by `cdem calibrate`,
+// ignored by runs.
+struct CalibrationSettings {
+    double youngs_modulus;   // target E_M [Pa] (plane stress)
+    double poisson_ratio;    // target ν_M
+    double tensile_strength; // target σ_t [Pa]; 0: the phase never fails, no strength rescaling
+    double radius_ratio_min, radius_ratio_max; // the r̃_μ sweep
+    std::int64_t sweep_points;
+    std::int64_t packings;      // K packings of the [packing] statistics
+    std::int64_t seed;          // packing k uses seeds::derive(seed, calibration_packing, k)
+    std::string strain_measure; // "boundary" sets or "affine" least-squares fit
+    double poisson_tolerance;   // refinement stops when |ḡ(r̃) − ν| is below
+    std::int64_t refine_iterations;
 };
 
 // Everything a run needs, resolved: what `cdem run` reads, writes back to its output and what
@@ -95,12 +120,14 @@ struct RunSettings {
     PackingSettings packing;
     HoleSettings hole;
     FibreSettings fibres;
-    MaterialSettings material;
+    MaterialSettings matrix;
+    MaterialSettings fibre;
     BondingSettings bonding;
     SolverSettings solver;
     BoundarySettings boundary;
     LoadingSettings loading;
     StressSettings stress;
+    CalibrationSettings calibration;
 };
 
 } // namespace cdem

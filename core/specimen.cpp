@@ -134,6 +134,21 @@ std::vector<Pair> choose_bonds(Particles& p, const BondingSettings& s, BondingRe
     return pairs;
 }
 
+FamilyMaterials family_materials(const RunSettings& s) {
+    const BeamMaterial matrix{s.matrix.beam_modulus, s.matrix.beam_radius_ratio};
+    const BeamMaterial fibre{s.fibre.beam_modulus, s.fibre.beam_radius_ratio};
+    return {matrix, fibre, default_interface(matrix, fibre)};
+}
+
+void set_phase_densities(Particles& p, const RunSettings& s) {
+    for (std::size_t k = 0; k < p.size(); ++k) {
+        const double rho = p.phase[k] == Phase::fibre ? s.fibre.density : s.matrix.density;
+        const double r = p.radius[k];
+        p.mass[k] = rho * std::numbers::pi * r * r * s.specimen.thickness;
+        p.inertia[k] = 0.5 * p.mass[k] * r * r;
+    }
+}
+
 Specimen specimen_from_disks(Particles disks, const Box& box, const std::vector<Pair>& pairs,
                              const RunSettings& s) {
     Specimen out{};
@@ -142,8 +157,8 @@ Specimen specimen_from_disks(Particles disks, const Box& box, const std::vector<
     out.packed = true;
     out.fibres = measure_layout({}, out.box);
     out.bonding = {0.0, 0, 0, 0};
-    add_beams(out.particles, pairs, {s.material.beam_modulus, s.material.beam_radius_ratio},
-              out.bonds);
+    set_phase_densities(out.particles, s);
+    add_beams(out.particles, pairs, family_materials(s), out.bonds);
     return out;
 }
 
@@ -154,7 +169,7 @@ Specimen build_specimen(const RunSettings& s) {
     Specimen out{};
     double r_mean = 0.0;
     if (s.specimen.kind == "packing") {
-        Packing packing = generate_packing(s.packing, s.material.density, s.specimen.thickness);
+        Packing packing = generate_packing(s.packing, s.matrix.density, s.specimen.thickness);
         out.particles = std::move(packing.particles);
         out.box = {0.0, 0.0, packing.width, packing.height};
         out.packed = true;
@@ -163,7 +178,7 @@ Specimen build_specimen(const RunSettings& s) {
     } else {
         out.particles =
             triangular_lattice({s.specimen.columns, s.specimen.rows, s.specimen.disk_radius,
-                                s.material.density, s.specimen.thickness});
+                                s.matrix.density, s.specimen.thickness});
         const double R = s.specimen.disk_radius;
         out.box = {0.0, 0.0, 2.0 * R * static_cast<double>(s.specimen.columns),
                    R * (2.0 + std::sqrt(3.0) * static_cast<double>(s.specimen.rows - 1))};
@@ -196,8 +211,8 @@ Specimen build_specimen(const RunSettings& s) {
     if (!out.packed)
         bonding.target_coordination = 0.0; // a lattice bonds its contacts
     const auto pairs = choose_bonds(out.particles, bonding, out.bonding);
-    add_beams(out.particles, pairs, {s.material.beam_modulus, s.material.beam_radius_ratio},
-              out.bonds);
+    set_phase_densities(out.particles, s);
+    add_beams(out.particles, pairs, family_materials(s), out.bonds);
     return out;
 }
 

@@ -1,18 +1,49 @@
 #include "stress.hpp"
 
 #include "bond_force.hpp"
+#include "voronoi.hpp"
 
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 namespace cdem {
 
+ParticleVolume particle_volume(std::string_view name) {
+    if (name == "compacity")
+        return ParticleVolume::compacity;
+    if (name == "voronoi")
+        return ParticleVolume::voronoi;
+    throw std::invalid_argument("unknown particle volume convention \"" + std::string(name) +
+                                "\" (compacity or voronoi)");
+}
+
+std::vector<double> compacity_areas(const Particles& p, double compacity) {
+    std::vector<double> area(p.size());
+    for (std::size_t k = 0; k < p.size(); ++k)
+        area[k] = std::numbers::pi * p.radius[k] * p.radius[k] / compacity;
+    return area;
+}
+
+std::vector<double> particle_areas(const Particles& p, ParticleVolume convention, const Box& region,
+                                   double void_area) {
+    if (convention == ParticleVolume::voronoi)
+        return radical_voronoi_areas(p, region);
+    double disk_area = 0.0;
+    for (const double r : p.radius)
+        disk_area += std::numbers::pi * r * r;
+    return compacity_areas(p, disk_area / (region.width() * region.height() - void_area));
+}
+
 ParticleStresses particle_stresses(const Particles& p, const Bonds& b, double thickness,
-                                   double compacity) {
+                                   const std::vector<double>& areas) {
     const std::size_t n = p.size();
+    if (areas.size() != n)
+        throw std::invalid_argument("particle_stresses: one area per disk expected");
     ParticleStresses s{std::vector<double>(n, 0.0), std::vector<double>(n, 0.0),
                        std::vector<double>(n, 0.0), std::vector<double>(n, 0.0)};
     for (std::size_t k = 0; k < n; ++k)
-        s.volume[k] = std::numbers::pi * p.radius[k] * p.radius[k] / compacity * thickness;
+        s.volume[k] = areas[k] * thickness;
     for (std::size_t k = 0; k < b.size(); ++k) {
         if (b.state[k] != BondState::intact)
             continue;

@@ -1,14 +1,17 @@
 // Particle stresses (MODEL.md §6, Zhou 2003): the force part of the virial per disk,
 // σ_i = 1/(2 V_i) Σ_{bonds of i} sym((x_j − x_i) ⊗ f_ij), f_ij the force on i from j, tension
-// positive, with V_i = Ω_i e and Ω_i = π R_i²/φ (the MODEL.md default; the radical-Voronoi
-// alternative comes with the mesoscale stresses). Over a specimen in equilibrium
-// Σ V_i σ_i = Σ_bonds (x_j − x_i) ⊗ f_ij = Σ_k x_k ⊗ F_ext,k: the discrete virial theorem, which
-// the volume-average check tests.
+// positive, with V_i = Ω_i e. Ω_i follows stress.particle_volume: π R_i²/φ (the MODEL.md default,
+// φ the compacity of the region) or the radical Voronoi cell of disk i clipped to the region
+// (core/voronoi.hpp). Over a specimen in equilibrium
+// Σ V_i σ_i = Σ_bonds (x_j − x_i) ⊗ f_ij = Σ_k x_k ⊗ F_ext,k whatever the convention: the discrete
+// virial theorem, which the volume-average check tests.
 #pragma once
 
 #include "bonds.hpp"
+#include "geometry.hpp"
 #include "particles.hpp"
 
+#include <string_view>
 #include <vector>
 
 namespace cdem {
@@ -19,12 +22,35 @@ struct Tensor2 {
 
 struct ParticleStresses {
     std::vector<double> xx, xy, yy; // [Pa]
-    std::vector<double> volume;     // V_i [m³]
+    std::vector<double> volume;     // V_i = Ω_i e [m³]
 };
 
-// Beams only (contacts come with the fracture module). `compacity` is φ of Ω_i = π R_i²/φ.
+// The convention of Ω_i (key stress.particle_volume).
+enum class ParticleVolume {
+    compacity, // Ω_i = π R_i²/φ, φ = Σ π R² / (|region| − voids)
+    voronoi,   // Ω_i = the radical Voronoi cell of disk i within the region
+};
+// "compacity" or "voronoi"; anything else throws std::invalid_argument.
+ParticleVolume particle_volume(std::string_view name);
+
+// Ω_i [m²] of every disk under a convention, at the disks' current positions. `void_area`: the
+// area of holes in the region, not part of the material (compacity convention). The compacity
+// areas sum to |region| − void_area, the radical cells to |region| (to round-off): cells of disks
+// on a hole's rim reach into it.
+std::vector<double> particle_areas(const Particles& p, ParticleVolume convention, const Box& region,
+                                   double void_area = 0.0);
+// Ω_i = π R_i²/φ with a given φ.
+std::vector<double> compacity_areas(const Particles& p, double compacity);
+
+// Beams only (contacts come with the fracture module); `areas` are the Ω_i [m²], every one
+// positive.
 ParticleStresses particle_stresses(const Particles& p, const Bonds& b, double thickness,
-                                   double compacity);
+                                   const std::vector<double>& areas);
+// The same with Ω_i = π R_i²/φ and a given φ.
+inline ParticleStresses particle_stresses(const Particles& p, const Bonds& b, double thickness,
+                                          double compacity) {
+    return particle_stresses(p, b, thickness, compacity_areas(p, compacity));
+}
 
 // σ_h = (σ_xx + σ_yy)/2 (MODEL.md §6) and its positive part ⟨σ_h⟩₊, what the paper maps.
 inline double hydrostatic(double xx, double yy) {

@@ -1,11 +1,17 @@
 #include "verification.hpp"
 
 #include "bonding.hpp"
+#include "calibration.hpp"
+#include "hole_concentration.hpp"
+#include "seeds.hpp"
 #include "specimen.hpp"
 #include "step.hpp"
 #include "uniaxial_tension.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <numbers>
 
 namespace cdem {
@@ -123,7 +129,215 @@ std::vector<VerificationResult> verify_packing(const RunSettings& defaults) {
     };
 }
 
-std::vector<VerificationCase> verification_cases(const RunSettings& defaults) {
+namespace {
+std::string with_scatter(const std::string& quantity, const Statistic& s, std::size_t n) {
+    char text[96];
+    std::snprintf(text, sizeof text, " (mean of %zu; std %.3g)", n, s.std);
+    return quantity + text;
+}
+} // namespace
+
+RunSettings reduced_calibration_settings(const RunSettings& defaults) {
+    RunSettings s = defaults;
+    s.specimen.kind = "packing";
+    s.packing.disks = 1500;
+    s.calibration.packings = 3;
+    s.calibration.sweep_points = 8;
+    s.loading.solver = "static";
+    return s;
+}
+
+std::vector<VerificationResult> verify_calibration(RunSettings s, bool calibrate_first,
+                                                   std::int64_t fresh_packings) {
+    s.specimen.kind = "packing";
+    if (calibrate_first) {
+        s.loading.solver = "static";
+        const CalibrationResult c = calibrate(s);
+        if (!c.ok)
+            return {judged("calibration", "calibration failed: " + c.failure,
+                           std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0)};
+        s.matrix.beam_modulus = c.beam_modulus;
+        s.matrix.beam_radius_ratio = c.radius_ratio;
+    }
+    // Fresh packings, never calibrated on. Their equilibrium is solved directly: the explicit
+    // relaxation of a 10⁴-disk packing to the same equilibrium takes ~8 min a packing, and
+    // tests/test_static_solve.cpp checks that the two agree.
+    s.loading.solver = "static";
+    const auto K = s.calibration.packings;
+    std::vector<double> E(static_cast<std::size_t>(fresh_packings)),
+        nu(static_cast<std::size_t>(fresh_packings));
+#pragma omp parallel for schedule(dynamic)
+    for (std::int64_t k = 0; k < fresh_packings; ++k) {
+        RunSettings sk = s;
+        sk.packing.seed = calibration_packing_seed(s.calibration, K + k);
+        const TensionResult r = run_uniaxial_tension(sk);
+        E[static_cast<std::size_t>(k)] = r.youngs_modulus;
+        nu[static_cast<std::size_t>(k)] = r.poisson_ratio;
+    }
+    const Statistic e = statistic(E), n = statistic(nu);
+    // "calibration.alumina" for a shipped material file, else "calibration"
+    std::string label = "calibration";
+    if (const auto& file = s.matrix.file; !file.empty()) {
+        const auto slash = file.find_last_of('/');
+        std::string stem = file.substr(slash == std::string::npos ? 0 : slash + 1);
+        label += "." + stem.substr(0, stem.rfind('.'));
+    }
+    const auto count = static_cast<std::size_t>(fresh_packings);
+    VerificationResult poisson =
+        judged(label + ".poisson_ratio", with_scatter("nu_M on fresh packings [-]", n, count),
+               n.mean, s.calibration.poisson_ratio, 0.0);
+    // ν is held to an absolute 0.02
+    poisson.tolerance = 0.02;
+    poisson.pass = std::isfinite(n.mean) && std::abs(n.mean - s.calibration.poisson_ratio) <= 0.02;
+    return {judged(label + ".youngs_modulus", with_scatter("E_M on fresh packings [Pa]", e, count),
+                   e.mean, s.calibration.youngs_modulus, 0.02),
+            poisson};
+}
+
+std::vector<VerificationResult> verify_kirsch(const RunSettings& defaults, bool full) {
+    RunSettings s = defaults;
+    s.specimen.kind = "packing";
+    s.loading.solver = "static";
+    s.hole.radius_ratio = 0.1;
+    // a/W = 0.1 with a ≥ 10 D̄ needs W ≥ 100 D̄: 10⁴ disks; CI's reduced plate has a ≈ 6 D̄.
+    s.packing.disks = full ? 10000 : 4000;
+    const std::int64_t packings = full ? 5 : 3;
+    const double cell = full ? 2.0 : 1.5; // mean diameters
+    std::vector<ConcentrationFit> grid(static_cast<std::size_t>(packings)),
+        disks(static_cast<std::size_t>(packings));
+#pragma omp parallel for schedule(dynamic)
+    for (std::int64_t k = 0; k < packings; ++k) {
+        RunSettings sk = s;
+        sk.packing.seed = static_cast<std::int64_t>(
+            seeds::derive(static_cast<std::uint64_t>(defaults.packing.seed), "verification.kirsch",
+                          static_cast<std::uint64_t>(k)) %
+            9'000'000'000'000'000'000ULL);
+        sk.stress.grid_cell = cell;
+        const Specimen specimen = build_specimen(sk);
+        const Circle hole = specimen.holes.front();
+        const TensionResult r = run_uniaxial_tension(sk, specimen);
+        const double far = 0.5 * r.curve.back().stress; // σ_h∞ = σ/2 of the remote uniaxial σ
+        const double a = hole.radius;
+        // Cells wholly outside the hole: a cut cell's area counts void and reads low.
+        const GridStress& g = r.mesoscale;
+        std::vector<HoleSample> cells;
+        for (std::int32_t iy = 0; iy < g.ny; ++iy)
+            for (std::int32_t ix = 0; ix < g.nx; ++ix) {
+                const double x0 = g.x0 + ix * g.cell, y0 = g.y0 + iy * g.cell;
+                const double nx = std::clamp(hole.x, x0, x0 + g.cell),
+                             ny = std::clamp(hole.y, y0, y0 + g.cell);
+                const auto c = static_cast<std::size_t>(iy * g.nx + ix);
+                if (std::hypot(nx - hole.x, ny - hole.y) <= a || g.area[c] < 0.99 * g.cell * g.cell)
+                    continue;
+                cells.push_back(
+                    {x0 + 0.5 * g.cell, y0 + 0.5 * g.cell, hydrostatic(g.xx[c], g.yy[c])});
+            }
+        const Particles& p = r.final_state.particles;
+        std::vector<HoleSample> particles;
+        for (std::size_t d = 0; d < p.size(); ++d)
+            if (p.held[d] == 0)
+                particles.push_back(
+                    {p.x0[d], p.y0[d], hydrostatic(r.stresses.xx[d], r.stresses.yy[d])});
+        grid[static_cast<std::size_t>(k)] =
+            fit_hole_concentration(cells, hole.x, hole.y, a, far, 1.2 * a, 3.0 * a);
+        disks[static_cast<std::size_t>(k)] =
+            fit_hole_concentration(particles, hole.x, hole.y, a, far, 1.2 * a, 3.0 * a);
+    }
+    auto stat = [&](const std::vector<ConcentrationFit>& f, double ConcentrationFit::*field) {
+        std::vector<double> v;
+        for (const auto& e : f)
+            v.push_back(e.*field);
+        return statistic(v);
+    };
+    const auto n = static_cast<std::size_t>(packings);
+    std::vector<VerificationResult> out;
+    for (const auto& [label, fits] :
+         {std::pair{std::string("grid"), &grid}, std::pair{std::string("particle"), &disks}}) {
+        const Statistic peak = stat(*fits, &ConcentrationFit::peak);
+        const Statistic angle = stat(*fits, &ConcentrationFit::peak_angle);
+        const Statistic exponent = stat(*fits, &ConcentrationFit::exponent);
+        const Statistic spread = stat(*fits, &ConcentrationFit::residual_std);
+        // The issue holds the mesoscale peak to 3 ± 0.3; the particle scale "shows the same peak
+        // with a larger scatter" and is held to ± 15 %: it reads 3.40 ± 0.10 at full size, above
+        // the grid's 3.27 (the finite width alone gives 3.14, Howland).
+        const double peak_tolerance = label == "grid" ? 0.1 : 0.15;
+        out.push_back(judged(
+            "kirsch." + label + ".peak",
+            with_scatter("sigma_h/sigma_h_inf at r = a, theta = 90, Kirsch-form fit [-]", peak, n),
+            peak.mean, 3.0, peak_tolerance));
+        out.push_back(judged("kirsch." + label + ".angle",
+                             with_scatter("angle of the peak from the load [deg]", angle, n),
+                             angle.mean, 90.0, 10.0 / 90.0));
+        out.push_back(judged("kirsch." + label + ".decay",
+                             with_scatter("exponent p of (a/r)^p over [1.2a, 3a] [-]", exponent, n),
+                             exponent.mean, 2.0, 0.25));
+        // The scatter of the field about the fit: reported, larger at the particle scale.
+        VerificationResult scatter =
+            judged("kirsch." + label + ".scatter",
+                   with_scatter("std of sigma_h/sigma_h_inf about the fit [-]", spread, n),
+                   spread.mean, 0.0, std::numeric_limits<double>::infinity());
+        out.push_back(scatter);
+    }
+    return out;
+}
+
+std::vector<VerificationResult> verify_cell_size(const RunSettings& defaults, bool full) {
+    RunSettings s = defaults;
+    s.specimen.kind = "packing";
+    s.loading.solver = "static";
+    s.packing.disks = full ? 10000 : 3000;
+    const Specimen specimen = build_specimen(s);
+    const TensionResult r = run_uniaxial_tension(s, specimen);
+    const Particles& p = r.final_state.particles;
+    const double diameter = 2.0 * mean_radius(p);
+    // The particle scale first (held grip disks excluded), then grids of growing cells; interior
+    // cells only, away from the free and gripped edges.
+    auto spread = [](const std::vector<double>& v) {
+        const Statistic st = statistic(v);
+        return st.std / st.mean;
+    };
+    std::vector<double> particle;
+    for (std::size_t d = 0; d < p.size(); ++d)
+        if (p.held[d] == 0)
+            particle.push_back(hydrostatic(r.stresses.xx[d], r.stresses.yy[d]));
+    std::vector<VerificationResult> out;
+    const double infinite = std::numeric_limits<double>::infinity();
+    // A grid of 1 D̄ holds about one disk and cuts branches, so it is noisier than the particle
+    // scale: the trend is judged over the grids alone.
+    out.push_back(judged("cell_size.particle", "CoV of particle sigma_h [-]", spread(particle), 0.0,
+                         infinite));
+    double previous = infinite;
+    bool falls = true;
+    for (const double h : {1.0, 2.0, 4.0, 8.0, 16.0}) {
+        const GridStress g = grid_stress(p, r.final_state.bonds, s.specimen.thickness,
+                                         specimen.box.xmin, specimen.box.ymin, specimen.box.width(),
+                                         specimen.box.height(), h * diameter);
+        std::vector<double> cells;
+        for (std::int32_t iy = 1; iy + 1 < g.ny; ++iy)
+            for (std::int32_t ix = 1; ix + 1 < g.nx; ++ix) {
+                const auto c = static_cast<std::size_t>(iy * g.nx + ix);
+                cells.push_back(hydrostatic(g.xx[c], g.yy[c]));
+            }
+        if (cells.size() < 4)
+            break;
+        const double cov = spread(cells);
+        char name[64], quantity[96];
+        std::snprintf(name, sizeof name, "cell_size.grid.h%g", h);
+        std::snprintf(quantity, sizeof quantity, "CoV of cell sigma_h, h = %g D (%zu cells) [-]", h,
+                      cells.size());
+        out.push_back(judged(name, quantity, cov, 0.0, infinite));
+        falls = falls && cov < previous;
+        previous = cov;
+    }
+    VerificationResult monotone =
+        judged("cell_size.falls", "the spread falls at every larger h (1 = yes) [-]",
+               falls ? 1.0 : 0.0, 1.0, 0.0);
+    out.push_back(monotone);
+    return out;
+}
+
+std::vector<VerificationCase> verification_cases(const RunSettings& defaults,
+                                                 const VerificationOptions& options) {
     auto one = [](VerificationResult (*f)()) {
         return [f] { return std::vector<VerificationResult>{f()}; };
     };
@@ -136,6 +350,28 @@ std::vector<VerificationCase> verification_cases(const RunSettings& defaults) {
          "4000-disk Lubachevsky-Stillinger packing: compacity, coordination, fabric, "
          "overlap",
          [defaults] { return verify_packing(defaults); }},
+        {"volume_average", "sum of V_i sigma_i over a lattice in uniform tension vs sigma V",
+         [defaults] { return std::vector<VerificationResult>{verify_volume_average(defaults)}; }},
+        {"calibration",
+         "calibrate E, nu on 3 packings of 1500 disks, then E_M, nu_M of 5 fresh packings vs "
+         "the targets; --full: the shipped materials on 5 fresh packings of 10^4 disks",
+         [defaults, options] {
+             if (!options.full)
+                 return verify_calibration(reduced_calibration_settings(defaults), true, 5);
+             std::vector<VerificationResult> all;
+             for (const auto& s : options.calibrated)
+                 for (auto& r : verify_calibration(s, false, 5))
+                     all.push_back(std::move(r));
+             return all;
+         }},
+        {"cell_size",
+         "uniform tension of a 3000-disk packing (static): CoV of sigma_h at the particle scale "
+         "and on grids of h = 1..16 mean diameters; it must fall as h grows; --full: 10^4 disks",
+         [defaults, options] { return verify_cell_size(defaults, options.full); }},
+        {"kirsch",
+         "plate with a hole (a/W = 0.1), elastic: concentration, angle and decay of sigma_h at "
+         "the grid and particle scales, 3 packings of 4000 disks; --full: 5 of 10^4",
+         [defaults, options] { return verify_kirsch(defaults, options.full); }},
     };
 }
 

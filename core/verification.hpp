@@ -43,12 +43,44 @@ std::vector<VerificationResult> verify_packing(const RunSettings& defaults);
 // Reference 1, tolerance 1 %.
 VerificationResult verify_volume_average(const RunSettings& defaults);
 
+// After calibration (MODEL.md §5; issue "micro-macro"): E_M and ν_M of `fresh_packings` packings
+// never calibrated on (seeds from index calibration.packings on), in static equilibrium under
+// uniaxial tension, against the targets: E within 2 %, ν within 0.02 (absolute), with the std
+// reported. calibrate_first: calibrate `s` (static solver) and verify what came out; else verify
+// the [matrix] parameters as given (a shipped material file applied to its calibration config).
+std::vector<VerificationResult> verify_calibration(RunSettings s, bool calibrate_first,
+                                                   std::int64_t fresh_packings);
+// The CI-sized calibration: 3 packings of 1500 disks, 8 sweep points.
+RunSettings reduced_calibration_settings(const RunSettings& defaults);
+
+// Plate with a central hole, a/W = 0.1, elastic (static solver), MODEL.md §8 Kirsch: the fit of
+// core/hole_concentration.hpp over r ∈ [1.2a, 3a] of the grid (cells wholly outside the hole)
+// and particle σ_h fields, normalised by the remote σ_h∞ = σ/2: concentration at r = a 3 ± 0.3
+// (grid; particles ± 15 %), its angle 90° ± 10°, decay exponent 2 ± 0.5; the scatter about the
+// fit reported. Means over
+// the packings, their std reported. full: 5 packings of 10⁴ disks (a = 10 D̄), else 3 of 4000 (a ≈ 6
+// D̄).
+std::vector<VerificationResult> verify_kirsch(const RunSettings& defaults, bool full);
+
+// The cell-size study (MODEL.md §6): a packing in uniform tension (static equilibrium); the
+// coefficient of variation of σ_h over disks and over the interior cells of square grids of side
+// h = 1, 2, 4, 8, 16 mean diameters, reported; the check is that it falls at every larger h.
+// full: 10⁴ disks, else 3000.
+std::vector<VerificationResult> verify_cell_size(const RunSettings& defaults, bool full);
+
 // A case runs one check (most) or several sharing one expensive set-up (packing).
 struct VerificationCase {
     std::string name;
     std::string description;
     std::function<std::vector<VerificationResult>()> run;
 };
-std::vector<VerificationCase> verification_cases(const RunSettings& defaults);
+
+struct VerificationOptions {
+    bool full = false; // the issue's full sizes instead of CI's reduced ones
+    // --full calibration: each shipped calibration config with its material file applied.
+    std::vector<RunSettings> calibrated;
+};
+std::vector<VerificationCase> verification_cases(const RunSettings& defaults,
+                                                 const VerificationOptions& options = {});
 
 } // namespace cdem

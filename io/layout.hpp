@@ -16,6 +16,7 @@ inline constexpr const char* version_attribute = "cdem_version";
 
 inline constexpr const char* run_schema = "cdem.run";         // a file written by `cdem run`
 inline constexpr const char* packing_schema = "cdem.packing"; // a file written by `cdem pack`
+inline constexpr const char* calibration_schema = "cdem.calibration"; // by `cdem calibrate`
 
 // H5MD
 inline constexpr const char* h5md = "/h5md";
@@ -40,6 +41,8 @@ inline constexpr const char* stress_xy = "stress_xy";
 inline constexpr const char* stress_yy = "stress_yy";
 inline constexpr const char* stress_hydrostatic = "stress_hydrostatic";                   // σ_h
 inline constexpr const char* stress_hydrostatic_positive = "stress_hydrostatic_positive"; // ⟨σ_h⟩₊
+// V_i = Ω_i e of those stresses [m³], by stress.particle_volume
+inline constexpr const char* volume = "volume";
 
 // cdem's own groups
 inline constexpr const char* config = "/config"; // attribute "toml": resolved config
@@ -52,8 +55,46 @@ inline constexpr const char* bond_state = "state";     // [bond]: 0 intact, 1 br
 inline constexpr const char* curve = "/curve";         // load-displacement curve columns (runs)
 inline constexpr const char* summary = "/summary";     // scalar attributes of a run
 inline constexpr const char* quality = "/quality";     // quality report of a packing (attributes)
-inline constexpr const char* mesoscale_grid = "/mesoscale/grid"; // Love–Weber stress of a run:
-// xx, xy, yy, hydrostatic, area [row, column]; attributes x0, y0, cell [m]
+// Mesoscale Love–Weber stresses of a run's final frame (MODEL.md §6), one value per cell, each
+// dataset with a `unit` attribute.
+// The square grid: cell datasets [row, column], node coordinates [column + 1], [row + 1] (the
+// last column and row clipped to the bounding box); attributes x0, y0, cell [m].
+inline constexpr const char* mesoscale_grid = "/mesoscale/grid";
+inline constexpr const char* grid_x0 = "x0";
+inline constexpr const char* grid_y0 = "y0";
+inline constexpr const char* grid_cell = "cell";
+inline constexpr const char* grid_x_nodes = "x_nodes"; // [m]
+inline constexpr const char* grid_y_nodes = "y_nodes"; // [m]
+// The Voronoi cells of coarse seeds (stress.voronoi_cell): cell datasets [cell]; the polygons
+// one after another, cell c being vertices[offsets[c], offsets[c + 1]), counter-clockwise.
+inline constexpr const char* mesoscale_voronoi = "/mesoscale/voronoi";
+inline constexpr const char* voronoi_seeds = "seeds";       // [cell, 2] [m]
+inline constexpr const char* voronoi_vertices = "vertices"; // [vertex, 2] [m]
+inline constexpr const char* voronoi_offsets = "offsets";   // [cell + 1]
+// The same polygons as XDMF Mixed connectivity (3 = polygon, vertex count, vertex ids, per cell),
+// what the .xdmf points ParaView to.
+inline constexpr const char* voronoi_connectivity = "xdmf_connectivity";
+// cell datasets of both tessellations
+inline constexpr const char* cell_area = "area";                                 // |Ω_c| [m²]
+inline constexpr const char* cell_xx = "xx";                                     // [Pa]
+inline constexpr const char* cell_xy = "xy";                                     // [Pa]
+inline constexpr const char* cell_yy = "yy";                                     // [Pa]
+inline constexpr const char* cell_hydrostatic = "hydrostatic";                   // σ_h [Pa]
+inline constexpr const char* cell_hydrostatic_positive = "hydrostatic_positive"; // ⟨σ_h⟩₊ [Pa]
+inline constexpr const char* unit = "unit";      // attribute of a dataset: its unit
 inline constexpr const char* fibres = "/fibres"; // circles, holes: [n, 3] x, y, radius
+
+// A calibration file (MODEL.md §5): the curves f and g per packing, the packings' quality, the
+// result. Curve datasets are [point, packing]; radius_ratio is [point].
+inline constexpr const char* calibration_sweep = "/curves/sweep";
+inline constexpr const char* calibration_refinement = "/curves/refinement";
+inline constexpr const char* curve_radius_ratio = "radius_ratio";
+inline constexpr const char* curve_modulus_ratio = "modulus_ratio"; // f = E_M / E_mu
+inline constexpr const char* curve_poisson_ratio = "poisson_ratio"; // g = nu_M
+inline constexpr const char* curve_modulus_ratio_affine = "modulus_ratio_affine";
+inline constexpr const char* curve_poisson_ratio_affine = "poisson_ratio_affine";
+inline constexpr const char* curve_unbalanced = "unbalanced_force_ratio";
+inline constexpr const char* calibration_packings = "/packings"; // [packing] columns
+inline constexpr const char* calibration_result = "/result";     // attributes
 
 } // namespace cdem::layout

@@ -72,6 +72,15 @@ std::string xdmf_constant(const std::string& h5_name, const std::string& name,
     return s.str();
 }
 
+// A whole HDF5 dataset as an XDMF DataItem.
+std::string xdmf_item(const std::string& h5_name, const std::string& dataset,
+                      const std::string& dimensions, const char* type, int precision) {
+    std::ostringstream s;
+    s << "<DataItem Format=\"HDF\" NumberType=\"" << type << "\" Precision=\"" << precision
+      << "\" Dimensions=\"" << dimensions << "\">" << h5_name << ':' << dataset << "</DataItem>\n";
+    return s.str();
+}
+
 } // namespace
 
 Frame reference_frame(const Particles& p) {
@@ -154,7 +163,7 @@ void write_bonds(hid_t file, const Bonds& b) {
 
 void write_xdmf(const std::filesystem::path& xdmf, const std::string& h5_name,
                 const std::vector<Frame>& frames, std::size_t n,
-                const std::vector<ParticleScalar>& extra) {
+                const std::vector<ParticleScalar>& extra, const std::vector<std::string>& grids) {
     std::ofstream out(xdmf);
     out << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n<Domain>\n"
         << "<Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
@@ -177,9 +186,60 @@ void write_xdmf(const std::filesystem::path& xdmf, const std::string& h5_name,
                 << "</Attribute>\n";
         out << "</Grid>\n";
     }
-    out << "</Grid>\n</Domain>\n</Xdmf>\n";
+    out << "</Grid>\n";
+    for (const std::string& grid : grids)
+        out << grid;
+    out << "</Domain>\n</Xdmf>\n";
     if (!out)
         throw h5::H5Error("cannot write " + xdmf.string());
+}
+
+std::string xdmf_rectilinear_grid(const std::string& h5_name, const std::string& name,
+                                  const std::string& x_nodes, std::size_t nx,
+                                  const std::string& y_nodes, std::size_t ny,
+                                  const std::vector<XdmfCellField>& fields) {
+    std::ostringstream s;
+    s << "<Grid Name=\"" << name << "\" GridType=\"Uniform\">\n"
+      << "<Topology TopologyType=\"2DRectMesh\" Dimensions=\"" << ny + 1 << ' ' << nx + 1
+      << "\"/>\n<Geometry GeometryType=\"VXVY\">\n"
+      << xdmf_item(h5_name, x_nodes, std::to_string(nx + 1), "Float", 8)
+      << xdmf_item(h5_name, y_nodes, std::to_string(ny + 1), "Float", 8) << "</Geometry>\n";
+    const std::string cells = std::to_string(ny) + ' ' + std::to_string(nx);
+    for (const auto& [field, dataset] : fields)
+        s << "<Attribute Name=\"" << field << "\" AttributeType=\"Scalar\" Center=\"Cell\">\n"
+          << xdmf_item(h5_name, dataset, cells, "Float", 8) << "</Attribute>\n";
+    s << "</Grid>\n";
+    return s.str();
+}
+
+std::string xdmf_polygon_grid(const std::string& h5_name, const std::string& name,
+                              const std::string& vertices, std::size_t vertex_count,
+                              const std::string& connectivity, std::size_t connectivity_length,
+                              std::size_t cells, const std::vector<XdmfCellField>& fields) {
+    std::ostringstream s;
+    s << "<Grid Name=\"" << name << "\" GridType=\"Uniform\">\n"
+      << "<Topology TopologyType=\"Mixed\" NumberOfElements=\"" << cells << "\">\n"
+      << xdmf_item(h5_name, connectivity, std::to_string(connectivity_length), "Int", 8)
+      << "</Topology>\n<Geometry GeometryType=\"XY\">\n"
+      << xdmf_item(h5_name, vertices, std::to_string(vertex_count) + " 2", "Float", 8)
+      << "</Geometry>\n";
+    for (const auto& [field, dataset] : fields)
+        s << "<Attribute Name=\"" << field << "\" AttributeType=\"Scalar\" Center=\"Cell\">\n"
+          << xdmf_item(h5_name, dataset, std::to_string(cells), "Float", 8) << "</Attribute>\n";
+    s << "</Grid>\n";
+    return s.str();
+}
+
+std::vector<std::int64_t> xdmf_polygon_connectivity(const std::vector<std::int64_t>& offsets) {
+    constexpr std::int64_t xdmf_polygon = 3;
+    std::vector<std::int64_t> out;
+    for (std::size_t c = 0; c + 1 < offsets.size(); ++c) {
+        out.push_back(xdmf_polygon);
+        out.push_back(offsets[c + 1] - offsets[c]);
+        for (std::int64_t v = offsets[c]; v < offsets[c + 1]; ++v)
+            out.push_back(v);
+    }
+    return out;
 }
 
 std::filesystem::path xdmf_path(const std::filesystem::path& h5_path) {

@@ -37,10 +37,34 @@ void write_particles(hid_t file, const Particles& p, const std::vector<Frame>& f
 // /bonds/{pairs [M, 2], family, length0, state}.
 void write_bonds(hid_t file, const Bonds& b);
 // The XDMF file ParaView opens: one grid per frame, particles as poly-vertices with rotation,
-// velocity, force (per frame), radius, species and the extra scalars (constant).
+// velocity, force (per frame), radius, species and the extra scalars (constant); then the
+// `grids` (XDMF <Grid> elements, e.g. of xdmf_rectilinear_grid and xdmf_polygon_grid) beside the
+// particles' temporal collection.
 void write_xdmf(const std::filesystem::path& xdmf, const std::string& h5_name,
                 const std::vector<Frame>& frames, std::size_t particles,
-                const std::vector<ParticleScalar>& extra);
+                const std::vector<ParticleScalar>& extra,
+                const std::vector<std::string>& grids = {});
+
+// A cell-centred scalar of an XDMF mesh: its name in ParaView and its float64 HDF5 dataset.
+struct XdmfCellField {
+    std::string name;
+    std::string dataset; // absolute path in the HDF5 file
+};
+// A rectilinear mesh (2DRectMesh, VXVY geometry) of nx × ny cells: node coordinates in the
+// datasets x_nodes [nx + 1] and y_nodes [ny + 1], cell fields [ny, nx] (x fastest).
+std::string xdmf_rectilinear_grid(const std::string& h5_name, const std::string& name,
+                                  const std::string& x_nodes, std::size_t nx,
+                                  const std::string& y_nodes, std::size_t ny,
+                                  const std::vector<XdmfCellField>& fields);
+// Polygons (Mixed topology) with vertices [vertices, 2] and the connectivity of
+// xdmf_polygon_connectivity [length], cell fields [cells].
+std::string xdmf_polygon_grid(const std::string& h5_name, const std::string& name,
+                              const std::string& vertices, std::size_t vertex_count,
+                              const std::string& connectivity, std::size_t connectivity_length,
+                              std::size_t cells, const std::vector<XdmfCellField>& fields);
+// XDMF Mixed connectivity of polygons stored one after another, polygon c being vertices
+// [offsets[c], offsets[c + 1]): per polygon 3 (XDMF's polygon), its vertex count, its vertex ids.
+std::vector<std::int64_t> xdmf_polygon_connectivity(const std::vector<std::int64_t>& offsets);
 
 // `path` with extension .xdmf.
 std::filesystem::path xdmf_path(const std::filesystem::path& h5_path);

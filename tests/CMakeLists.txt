@@ -23,10 +23,18 @@ cdem_test(test_stress)
 cdem_test(test_mesoscale)
 cdem_test(test_voronoi)
 cdem_test(test_tension)
+cdem_test(test_static_solve)
+cdem_test(test_hole_concentration)
+cdem_test(test_calibration)
+cdem_test(test_interface)
 cdem_test(test_determinism)
 cdem_test(test_config)
 cdem_test(test_run_file)
 cdem_test(test_cli)
+cdem_test(test_picture)
+find_package(ZLIB REQUIRED) # test_picture reads the PNG back with zlib
+target_link_libraries(test_picture PRIVATE ZLIB::ZLIB)
+cdem_test(test_contact)
 
 # The run file as Python users open it (h5py from Debian's python3).
 add_test(NAME h5py_reads_the_run_file

@@ -51,7 +51,7 @@ const std::string small = " --set specimen.columns=8 --set specimen.rows=5 --set
 TEST_F(Cli, HelpOnEveryCommand) {
     const auto top = run("--help");
     EXPECT_EQ(top.status, 0);
-    for (const char* sub : {"run", "validate", "config"}) {
+    for (const char* sub : {"run", "pack", "calibrate", "validate", "config"}) {
         EXPECT_CONTAINS(top.output, sub);
         const auto help = run(std::string(sub) + " --help");
         EXPECT_EQ(help.status, 0) << sub;
@@ -119,9 +119,61 @@ TEST_F(Cli, RunWritesTheFileAndPrintsJson) {
     }
 }
 
+const std::string small_calibration = " --set packing.disks=300 --set calibration.packings=2"
+                                      " --set calibration.sweep_points=5";
+
+TEST_F(Cli, CalibrateWritesAMaterialFileRunsLoadAndItsCurves) {
+    const auto cfg =
+        file("cal.toml", "[specimen]\nkind = \"packing\"\n[loading]\nsolver = \"static\"\n");
+    const fs::path material = dir_ / "m.toml";
+    const auto r = run("calibrate " + cfg.string() + " -o " + material.string() +
+                       small_calibration + " --json");
+    ASSERT_EQ(r.status, 0) << r.output;
+    for (const char* key : {"\"beam_modulus\": ", "\"beam_radius_ratio\": ", "\"strength\": ",
+                            "\"achieved\": {\"youngs_modulus\": {\"mean\": ", "\"packings\": 2"})
+        EXPECT_CONTAINS(r.output, key);
+    EXPECT_TRUE(fs::exists(dir_ / "m.h5"));
+    // A run loads the material file.
+    const auto use = file("use.toml", "[matrix]\nfile = \"m.toml\"\n");
+    const auto check = run("config --check " + use.string());
+    ASSERT_EQ(check.status, 0) << check.output;
+    EXPECT_CONTAINS(check.output, "m.toml");
+    // Same settings, same bytes.
+    const fs::path again = dir_ / "again.toml";
+    ASSERT_EQ(run("calibrate " + cfg.string() + " -o " + again.string() + " --curves " +
+                  (dir_ / "m.h5").string() + " --name m" + small_calibration + " -q")
+                  .status,
+              0);
+    std::ifstream a(material), b(again);
+    std::string ta((std::istreambuf_iterator<char>(a)), {}),
+        tb((std::istreambuf_iterator<char>(b)), {});
+    EXPECT_EQ(ta.substr(ta.find("\n[material]")), tb.substr(tb.find("\n[material]")));
+}
+
+TEST_F(Cli, CalibrateBadInputIsExitTwoAndAnUnreachableTargetIsExitOneWithCurvesKept) {
+    const auto cfg =
+        file("cal.toml", "[specimen]\nkind = \"packing\"\n[loading]\nsolver = \"static\"\n");
+    const auto bad =
+        run("calibrate " + cfg.string() + " -o " + (dir_ / "m.toml").string() +
+            " --set calibration.radius_ratio_min=1.5 --set calibration.radius_ratio_max=1.0");
+    EXPECT_EQ(bad.status, 2);
+    EXPECT_CONTAINS(bad.output, "calibration.radius_ratio_min = 1.5 must be below");
+    const auto unreachable = run("calibrate " + cfg.string() + " -o " + (dir_ / "u.toml").string() +
+                                 small_calibration + " --set calibration.poisson_ratio=0.95 -q");
+    EXPECT_EQ(unreachable.status, 1);
+    EXPECT_CONTAINS(unreachable.output, "outside the swept range");
+    EXPECT_FALSE(fs::exists(dir_ / "u.toml"));
+    EXPECT_TRUE(fs::exists(dir_ / "u.h5"));
+}
+
 TEST_F(Cli, ValidateJsonListsEveryCase) {
-    const auto r = run("validate --json");
+    // The costly cases (packing, calibration, kirsch) have their own tests.
+    const auto r = run("validate cantilever two_disk_energy --json");
     EXPECT_EQ(r.status, 0) << r.output;
+    const auto list = run("validate --list");
+    for (const char* name :
+         {"cantilever", "two_disk_energy", "packing", "volume_average", "calibration", "kirsch"})
+        EXPECT_CONTAINS(list.output, name);
     for (const char* name : {"cantilever", "two_disk_energy"})
         EXPECT_CONTAINS(r.output, std::string("\"name\": \"") + name + "\"");
     EXPECT_CONTAINS(r.output, "\"pass\": true");

@@ -2,11 +2,14 @@
 // column, or the --set argument), the key, the value and what is accepted.
 #include "config/keys.hpp"
 #include "config/load.hpp"
+#include "config/material_file.hpp"
 
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 namespace {
@@ -33,10 +36,10 @@ TEST(Config, DefaultsRoundTripThroughTheirTomlExactly) {
 TEST(Config, NumbersRoundTripBitForBit) {
     auto s = cdem::config::defaults();
     s.solver.damping.local = 0.1 + 0.2; // not a short decimal
-    s.material.beam_modulus = 1.0 / 3.0 * 1e12;
+    s.matrix.beam_modulus = 1.0 / 3.0 * 1e12;
     const auto back = cdem::config::load_text(cdem::config::to_toml(s, false), "x.toml");
     EXPECT_EQ(back.solver.damping.local, s.solver.damping.local);
-    EXPECT_EQ(back.material.beam_modulus, s.material.beam_modulus);
+    EXPECT_EQ(back.matrix.beam_modulus, s.matrix.beam_modulus);
 }
 
 TEST(Config, EveryKeyIsDocumentedAndItsDefaultIsAccepted) {
@@ -63,8 +66,8 @@ TEST(Config, FileKeysOverrideDefaults) {
 }
 
 TEST(Config, IntegersAreAcceptedWhereFloatsAreExpected) {
-    const auto s = cdem::config::load_text("[material]\nbeam_modulus = 2\n", "cfg.toml");
-    EXPECT_EQ(s.material.beam_modulus, 2.0);
+    const auto s = cdem::config::load_text("[matrix]\nbeam_modulus = 2\n", "cfg.toml");
+    EXPECT_EQ(s.matrix.beam_modulus, 2.0);
 }
 
 TEST(Config, SyntaxErrorNamesFileLineAndColumn) {
@@ -105,10 +108,9 @@ TEST(Config, OutOfRangeNamesValueUnitAndAcceptedRange) {
 }
 
 TEST(Config, NonPositiveModulusIsRejected) {
-    EXPECT_CONTAINS(
-        error_of("[material]\nbeam_modulus = -1e9\n"),
-        "key 'material.beam_modulus' = -1e+09 Pa is out of range; accepted: 0.0 < value");
-    EXPECT_CONTAINS(error_of("[material]\nbeam_modulus = 0\n"), "out of range");
+    EXPECT_CONTAINS(error_of("[matrix]\nbeam_modulus = -1e9\n"),
+                    "key 'matrix.beam_modulus' = -1e+09 Pa is out of range; accepted: 0.0 < value");
+    EXPECT_CONTAINS(error_of("[matrix]\nbeam_modulus = 0\n"), "out of range");
 }
 
 TEST(Config, NotANumberIsRejected) {
@@ -159,9 +161,100 @@ TEST(Config, MissingFileIsNamed) {
     }
 }
 
-TEST(Config, ShippedDemoConfigLoads) {
-    EXPECT_NO_THROW(cdem::config::load_file(std::string(CDEM_SOURCE_DIR) +
-                                            "/configs/demo/lattice_tension.toml"));
+TEST(Config, ShippedConfigsLoad) {
+    for (const char* config : {"demo/lattice_tension.toml", "packing/default.toml",
+                               "calibration/alumina.toml", "calibration/aluminium.toml"})
+        EXPECT_NO_THROW(
+            cdem::config::load_file(std::string(CDEM_SOURCE_DIR) + "/configs/" + config))
+            << config;
+}
+
+// --- material files (config/material_file.hpp) ---------------------------------------------
+
+// A material file as `cdem calibrate` writes it, from a hand-made result.
+std::string material_text(double modulus, double radius_ratio, double strength) {
+    static cdem::RunSettings settings = cdem::config::defaults();
+    static cdem::CalibrationResult result;
+    result.ok = true;
+    result.beam_modulus = modulus;
+    result.radius_ratio = radius_ratio;
+    result.strength = strength;
+    result.youngs_modulus = {370e9, 1e9};
+    result.packings = {{7, {}}};
+    return cdem::config::material_toml(
+        {"test", "cdem calibrate x.toml -o m.toml", "m.h5", 1.0, &settings, &result});
+}
+
+class MaterialFile : public ::testing::Test {
+  protected:
+    std::filesystem::path write(const std::string& name, const std::string& text) {
+        const auto p = folder_.path() / name;
+        std::filesystem::create_directories(p.parent_path());
+        std::ofstream(p) << text;
+        return p;
+    }
+    cdem::test::TemporaryFolder folder_{"cdem_test_material"};
+};
+
+TEST_F(MaterialFile, ItsValuesReadBackBitForBitRelativeToTheConfig) {
+    const double modulus = 4.7274163819e14 / 3.0, ratio = 0.7193010407, strength = 6.9246e8 / 7.0;
+    write("materials/alumina.toml", material_text(modulus, ratio, strength));
+    const auto config = write("cases/run.toml", "[matrix]\nfile = \"../materials/alumina.toml\"\n");
+    const auto s = cdem::config::load_file(config);
+    EXPECT_EQ(s.matrix.beam_modulus, modulus);
+    EXPECT_EQ(s.matrix.beam_radius_ratio, ratio);
+    EXPECT_EQ(s.matrix.strength, strength);
+    EXPECT_EQ(s.matrix.density, 3950.0);
+    EXPECT_CONTAINS(s.matrix.file, "materials/alumina.toml");
+    EXPECT_EQ(s.fibre.beam_modulus, cdem::config::defaults().fibre.beam_modulus);
+}
+
+TEST_F(MaterialFile, ExplicitKeysAndSetWinOverTheFile) {
+    write("m.toml", material_text(1e14, 0.5, 1e8));
+    const auto config = write("run.toml", "[fibre]\nfile = \"m.toml\"\nbeam_radius_ratio = 0.9\n");
+    const auto s = cdem::config::load_file(config, {"fibre.strength=5.0"});
+    EXPECT_EQ(s.fibre.beam_modulus, 1e14);
+    EXPECT_EQ(s.fibre.beam_radius_ratio, 0.9);
+    EXPECT_EQ(s.fibre.strength, 5.0);
+}
+
+TEST_F(MaterialFile, ProblemsAreNamed) {
+    const auto missing = write("a.toml", "[matrix]\nfile = \"nowhere.toml\"\n");
+    try {
+        cdem::config::load_file(missing);
+        FAIL() << "no error";
+    } catch (const ConfigError& e) {
+        EXPECT_CONTAINS(e.what(), "matrix.file");
+        EXPECT_CONTAINS(e.what(), "nowhere.toml");
+        EXPECT_CONTAINS(e.what(), "cannot open the material file");
+    }
+    write("no_table.toml", "density = 1.0\n");
+    const auto no_table = write("b.toml", "[matrix]\nfile = \"no_table.toml\"\n");
+    try {
+        cdem::config::load_file(no_table);
+        FAIL() << "no error";
+    } catch (const ConfigError& e) {
+        EXPECT_CONTAINS(e.what(), "no_table.toml: a material file needs a [material] table");
+    }
+    write("bad_key.toml", "[material]\ndensty = 1.0\n");
+    const auto bad_key = write("c.toml", "[matrix]\nfile = \"bad_key.toml\"\n");
+    try {
+        cdem::config::load_file(bad_key);
+        FAIL() << "no error";
+    } catch (const ConfigError& e) {
+        EXPECT_CONTAINS(e.what(), "bad_key.toml:2:1: unknown key 'matrix.densty'");
+        EXPECT_CONTAINS(e.what(), "did you mean 'matrix.density'");
+    }
+}
+
+TEST(Config, ShippedMaterialsAreCalibratedAndLoad) {
+    for (const char* material : {"alumina", "aluminium"}) {
+        const std::string file =
+            std::string(CDEM_SOURCE_DIR) + "/configs/materials/" + material + ".toml";
+        const auto s = cdem::config::load_text("[matrix]\nfile = \"" + file + "\"\n", "cfg.toml");
+        EXPECT_GT(s.matrix.beam_modulus, 0.0) << material;
+        EXPECT_NE(s.matrix.beam_modulus, cdem::config::defaults().matrix.beam_modulus) << material;
+    }
 }
 
 } // namespace

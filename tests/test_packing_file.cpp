@@ -64,7 +64,12 @@ TEST_F(PackingFile, RoundTripIsExact) {
     EXPECT_EQ(loaded.particles.y, p.y);
     EXPECT_EQ(loaded.particles.radius, p.radius);
     EXPECT_EQ(loaded.particles.phase, p.phase);
-    EXPECT_EQ(loaded.particles.mass, p.mass); // same density and thickness, same masses
+    // The file stores no masses: a specimen made from it takes each phase's density again.
+    const auto again =
+        cdem::specimen_from_disks(loaded.particles, specimen_->box, loaded.pairs, *settings_);
+    EXPECT_EQ(again.particles.mass, p.mass);
+    EXPECT_EQ(again.particles.inertia, p.inertia);
+    EXPECT_EQ(again.bonds.modulus, specimen_->bonds.modulus); // interface beams included
     ASSERT_EQ(loaded.pairs.size(), specimen_->bonds.size());
     for (std::size_t k = 0; k < loaded.pairs.size(); ++k) {
         EXPECT_EQ(loaded.pairs[k].first, specimen_->bonds.i[k]);

@@ -1,11 +1,14 @@
 // Particle stresses (core/stress.cpp, MODEL.md §6) on configurations whose answer is known: a
-// stretched pair, rigid motions, a lattice under uniform strain (the closed-form lattice moduli),
-// and the discrete virial theorem on a relaxed tension test.
+// stretched pair, rigid motions, a lattice under uniform strain (the closed-form lattice moduli,
+// with either volume convention), the sum rule Σ V_i σ_i whatever the convention, and the
+// discrete virial theorem on a relaxed tension test.
 #include "config/keys.hpp"
 #include "core/bonding.hpp"
 #include "core/lattice.hpp"
 #include "core/stress.hpp"
 #include "core/uniaxial_tension.hpp"
+#include "core/voronoi.hpp"
+#include "test_support.hpp"
 
 #include <gtest/gtest.h>
 
@@ -89,6 +92,80 @@ TEST(ParticleStress, InteriorOfAUniformlyStrainedLatticeHasTheContinuumStress) {
     EXPECT_NEAR(s.xx[centre], lambda * (exx + eyy) + 2.0 * mu * exx, 1e-6 * scale);
     EXPECT_NEAR(s.yy[centre], lambda * (exx + eyy) + 2.0 * mu * eyy, 1e-6 * scale);
     EXPECT_NEAR(s.xy[centre], 2.0 * mu * exy, 1e-6 * scale);
+    // The radical cell of an interior disk is the lattice's hexagon, of area 2√3 R² = π R²/φ
+    // (to the strain), so the Voronoi convention gives the same continuum stress.
+    const cdem::Bounds rim = cdem::specimen_bounds(p);
+    const auto areas = cdem::particle_areas(p, cdem::ParticleVolume::voronoi,
+                                            {rim.xmin, rim.ymin, rim.xmax, rim.ymax});
+    EXPECT_NEAR(areas[centre], 2.0 * std::sqrt(3.0) * R * R, 1e-6 * R * R);
+    const auto v = cdem::particle_stresses(p, b, thickness, areas);
+    EXPECT_NEAR(v.xx[centre], lambda * (exx + eyy) + 2.0 * mu * exx, 1e-6 * scale);
+    EXPECT_NEAR(v.yy[centre], lambda * (exx + eyy) + 2.0 * mu * eyy, 1e-6 * scale);
+    EXPECT_NEAR(v.xy[centre], 2.0 * mu * exy, 1e-6 * scale);
+}
+
+// Σ_i V_i σ_i = Σ_bonds sym(l ⊗ f): each bond gives half its virial to each disk, divided and
+// multiplied by the same V_i, so the sum is the same under both conventions (to round-off), and
+// Σ V_i is the box's volume under both.
+TEST(ParticleStress, TheVolumeWeightedSumIsIndependentOfTheVolumeConvention) {
+    const cdem::Specimen sp = cdem::test::loaded_packing(800, 31);
+    cdem::Tensor2 direct{0.0, 0.0, 0.0};
+    for (std::size_t k = 0; k < sp.bonds.size(); ++k) {
+        const auto v = cdem::bond_virial(sp.bonds, sp.particles, k);
+        direct.xx += v.xx, direct.xy += v.xy, direct.yy += v.yy;
+    }
+    const double scale = std::abs(direct.xx) + std::abs(direct.xy) + std::abs(direct.yy);
+    ASSERT_GT(scale, 0.0);
+    const double box = sp.box.width() * sp.box.height() * thickness;
+    std::vector<double> hydrostatic[2];
+    for (const auto convention : {cdem::ParticleVolume::compacity, cdem::ParticleVolume::voronoi}) {
+        const auto s =
+            cdem::particle_stresses(sp.particles, sp.bonds, thickness,
+                                    cdem::particle_areas(sp.particles, convention, sp.box));
+        const auto total = cdem::volume_weighted_sum(s);
+        EXPECT_NEAR(total.xx, direct.xx, 1e-12 * scale);
+        EXPECT_NEAR(total.xy, direct.xy, 1e-12 * scale);
+        EXPECT_NEAR(total.yy, direct.yy, 1e-12 * scale);
+        double volume = 0.0;
+        for (const double v : s.volume)
+            volume += v;
+        EXPECT_NEAR(volume, box, 1e-12 * box);
+        for (std::size_t k = 0; k < s.xx.size(); ++k)
+            hydrostatic[static_cast<int>(convention)].push_back(
+                cdem::hydrostatic(s.xx[k], s.yy[k]));
+    }
+    // ... while the particle stresses themselves differ (V_i moves from disk to disk).
+    EXPECT_NE(hydrostatic[0], hydrostatic[1]);
+}
+
+TEST(ParticleStress, TheVolumeConventionIsNamed) {
+    EXPECT_EQ(cdem::particle_volume("compacity"), cdem::ParticleVolume::compacity);
+    EXPECT_EQ(cdem::particle_volume("voronoi"), cdem::ParticleVolume::voronoi);
+    EXPECT_THROW(cdem::particle_volume("laguerre"), std::invalid_argument);
+}
+
+// A run with stress.particle_volume = "voronoi": the same motion, so the same Σ V_i σ_i and the
+// same volume-average check, with V_i the radical cells of the final frame, which tile its
+// bounding box.
+TEST(ParticleStress, AVoronoiRunHasTheSameVolumeAverage) {
+    auto s = cdem::config::defaults();
+    s.specimen.columns = 12;
+    s.specimen.rows = 7;
+    s.loading.steps = 2000;
+    s.loading.relax_steps = 20000;
+    const auto compacity = cdem::run_uniaxial_tension(s);
+    s.stress.particle_volume = "voronoi";
+    const auto voronoi = cdem::run_uniaxial_tension(s);
+    EXPECT_NEAR(voronoi.volume_average_ratio, compacity.volume_average_ratio, 1e-12);
+    const auto a = cdem::volume_weighted_sum(compacity.stresses);
+    const auto b = cdem::volume_weighted_sum(voronoi.stresses);
+    EXPECT_NEAR(b.xx, a.xx, 1e-12 * std::abs(a.xx));
+    const cdem::Bounds now = cdem::specimen_bounds(voronoi.final_state.particles);
+    double volume = 0.0;
+    for (const double v : voronoi.stresses.volume)
+        volume += v;
+    const double box = (now.xmax - now.xmin) * (now.ymax - now.ymin) * s.specimen.thickness;
+    EXPECT_NEAR(volume, box, 1e-12 * box);
 }
 
 // Σ V_i σ_i = Σ_k x_k ⊗ F_ext,k in static equilibrium, whatever the volumes: on the relaxed

@@ -45,14 +45,41 @@ TEST(Verification, PackingMeetsItsTargets) {
     }
 }
 
+// `cdem validate cell_size`: the spread of the mesoscale stress falls as the cells grow.
+TEST(Verification, CellStressSpreadFallsWithCellSize) {
+    const auto results = run_case("cell_size");
+    ASSERT_EQ(results.size(), 7u);
+    for (const auto& r : results)
+        std::cout << r.name << ": " << r.measured << "\n";
+    EXPECT_TRUE(results.back().pass) << results.back().name;
+}
+
+// `cdem validate kirsch` at CI size (3 plates of 4000 disks, a ≈ 6 mean diameters).
+TEST(Verification, PlateWithAHoleConcentratesAsKirsch) {
+    const auto results = run_case("kirsch");
+    ASSERT_EQ(results.size(), 8u);
+    double grid_scatter = 0.0, particle_scatter = 0.0;
+    for (const auto& r : results) {
+        std::cout << r.name << ": " << r.quantity << " " << r.measured << "\n";
+        EXPECT_TRUE(r.pass) << r.name;
+        if (r.name == "kirsch.grid.scatter")
+            grid_scatter = r.measured;
+        if (r.name == "kirsch.particle.scatter")
+            particle_scatter = r.measured;
+    }
+    // The particle scale is the noisier one (MODEL.md §6): the grid averages it.
+    EXPECT_GT(particle_scatter, grid_scatter);
+}
+
 TEST(Verification, EveryCaseHasAUniqueNameAndFiniteResults) {
     const auto cases = cdem::verification_cases(cdem::config::defaults());
     for (std::size_t a = 0; a < cases.size(); ++a)
         for (std::size_t b = a + 1; b < cases.size(); ++b)
             EXPECT_NE(cases[a].name, cases[b].name);
     for (const auto& c : cases) {
-        if (c.name == "packing")
-            continue; // run above; a few seconds
+        if (c.name == "packing" || c.name == "calibration" || c.name == "kirsch" ||
+            c.name == "cell_size")
+            continue; // run by their own tests; seconds each
         for (const auto& r : c.run()) {
             EXPECT_EQ(r.name.rfind(c.name, 0), 0u) << r.name << " of " << c.name;
             EXPECT_TRUE(std::isfinite(r.measured)) << r.name;
