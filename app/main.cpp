@@ -5,11 +5,14 @@
 #include "config/load.hpp"
 #include "config/material_file.hpp"
 #include "core/calibration.hpp"
+#include "core/fracture.hpp"
 #include "core/uniaxial_tension.hpp"
 #include "core/verification.hpp"
 #include "io/calibration_file.hpp"
+#include "io/fracture_file.hpp"
 #include "io/h5.hpp"
 #include "io/packing_file.hpp"
+#include "io/picture.hpp"
 #include "io/run_file.hpp"
 
 #include <CLI/CLI.hpp>
@@ -76,12 +79,111 @@ cdem::Specimen make_specimen(const cdem::RunSettings& s) {
     }
 }
 
+// The crack pattern over ⟨σ_h⟩₊ of a failure run (`--png`).
+void write_picture(const std::string& png, const cdem::FractureResult& r,
+                   const std::vector<cdem::Circle>& fibres,
+                   const std::vector<cdem::Circle>& holes) {
+    const auto& p = r.final_state.particles;
+    std::vector<double> field(p.size());
+    for (std::size_t k = 0; k < p.size(); ++k)
+        field[k] = cdem::positive_part(cdem::hydrostatic(r.stresses.xx[k], r.stresses.yy[k]));
+    const auto b = cdem::specimen_bounds(p);
+    auto picture =
+        cdem::io::crack_picture_of(p, r.final_state.bonds, field, {b.xmin, b.ymin, b.xmax, b.ymax});
+    picture.failed = r.failed;
+    picture.fibres = fibres;
+    picture.holes = holes;
+    cdem::io::write_crack_picture(png, picture);
+}
+
+std::string json_load(double v) {
+    return std::isnan(v) ? "null" : json_number(v);
+}
+
+int failure_command(const cdem::RunSettings& settings, cdem::Specimen specimen,
+                    const std::string& output, const std::string& png, bool json, bool quiet) {
+    const std::vector<cdem::Circle> fibres = specimen.fibres.fibres, holes = specimen.holes;
+    cdem::app::ProgressBar bar("failure", quiet || json);
+    const auto start = std::chrono::steady_clock::now();
+    cdem::FractureResult r;
+    try {
+        r = cdem::run_to_failure(
+            settings, std::move(specimen),
+            [&](std::int64_t done, std::int64_t total) { bar.update(done, total); });
+    } catch (const std::invalid_argument& e) {
+        throw BadInput(e.what());
+    }
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    try {
+        cdem::io::write_fracture_file(output, cdem::config::to_toml(settings, false), r);
+        if (!png.empty())
+            write_picture(png, r, fibres, holes);
+    } catch (const std::exception& e) {
+        std::cerr << "error: writing " << output << ": " << e.what() << "\n";
+        return 1;
+    }
+    const auto& q = r.report;
+    const double bond_steps =
+        static_cast<double>(r.final_state.bonds.size()) * static_cast<double>(q.steps);
+    if (json) {
+        std::cout << "{\"output\": \"" << output << "\", \"status\": \"" << q.status
+                  << "\", \"disks\": " << r.final_state.particles.size()
+                  << ", \"bonds\": " << r.final_state.bonds.size() << ", \"steps\": " << q.steps
+                  << ", \"seconds\": " << json_number(seconds)
+                  << ", \"ns_per_bond_step\": " << json_number(1e9 * seconds / bond_steps)
+                  << ", \"peak_load\": " << json_number(q.peak_load)
+                  << ", \"displacement_at_peak\": " << json_number(q.displacement_at_peak)
+                  << ", \"first_matrix_failure_load\": " << json_load(q.first_matrix_failure_load)
+                  << ", \"first_interface_onset_load\": " << json_load(q.first_interface_onset_load)
+                  << ", \"first_interface_break_load\": " << json_load(q.first_interface_break_load)
+                  << ", \"first_mechanism\": \"" << q.first_mechanism << "\""
+                  << ", \"main_dissipation\": \"" << q.main_dissipation << "\""
+                  << ", \"failed_disks\": " << q.failed_disks
+                  << ", \"broken_matrix_bonds\": " << q.broken_matrix_bonds
+                  << ", \"broken_interface_bonds\": " << q.broken_interface_bonds
+                  << ", \"broken_fibre_bonds\": " << q.broken_fibre_bonds
+                  << ", \"fracture_energy\": " << json_number(q.fracture_energy)
+                  << ", \"interface_energy\": " << json_number(q.interface_energy)
+                  << ", \"debonded_fraction_at_peak\": " << json_number(q.debonded_fraction_at_peak)
+                  << ", \"energy_balance_error\": " << json_number(q.energy_balance_error)
+                  << ", \"events\": " << r.events.size() << "}\n";
+        return 0;
+    }
+    std::printf("loading to failure: %s after %lld steps (%.1f s, %.1f ns per bond-step)\n",
+                q.status.c_str(), static_cast<long long>(q.steps), seconds,
+                1e9 * seconds / bond_steps);
+    std::printf("  peak load %.6g N at %.4g m; first mechanism %s\n", q.peak_load,
+                q.displacement_at_peak, q.first_mechanism.c_str());
+    std::printf("  first matrix failure at %.6g N, first interface damage at %.6g N, first "
+                "interface break at %.6g N\n",
+                q.first_matrix_failure_load, q.first_interface_onset_load,
+                q.first_interface_break_load);
+    std::printf("  failed disks %lld; broken bonds: matrix %lld, interface %lld, fibre %lld\n",
+                static_cast<long long>(q.failed_disks),
+                static_cast<long long>(q.broken_matrix_bonds),
+                static_cast<long long>(q.broken_interface_bonds),
+                static_cast<long long>(q.broken_fibre_bonds));
+    std::printf("  dissipated: fracture %.4g J, debonding %.4g J (main: %s); energy balance error "
+                "%.3g %%\n",
+                q.fracture_energy, q.interface_energy, q.main_dissipation.c_str(),
+                100.0 * q.energy_balance_error);
+    std::printf("  written: %s (+ .xdmf)%s%s\n", output.c_str(), png.empty() ? "" : ", ",
+                png.c_str());
+    return 0;
+}
+
 int run_command(const std::string& config_path, const std::string& output,
-                const std::vector<std::string>& overrides, bool json, bool quiet) {
+                const std::vector<std::string>& overrides, bool json, bool quiet,
+                const std::string& png) {
     const cdem::RunSettings settings = load_settings(config_path, overrides);
     check_output_folder(output);
+    if (!png.empty())
+        check_output_folder(png);
     const std::filesystem::path out(output);
     cdem::Specimen specimen = make_specimen(settings);
+    if (settings.loading.protocol == "failure")
+        return failure_command(settings, std::move(specimen), output, png, json, quiet);
     cdem::app::ProgressBar bar("tension", quiet || json);
     const cdem::TensionResult r = cdem::run_uniaxial_tension(
         settings, std::move(specimen),
@@ -380,8 +482,11 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     app.set_version_flag("--version", std::string(CDEM_VERSION));
 
-    auto* run = app.add_subcommand("run", "Run one specimen: quasi-static uniaxial tension of a "
-                                          "lattice, written to HDF5 (H5MD) with an XDMF companion");
+    auto* run = app.add_subcommand(
+        "run",
+        "Run one specimen in uniaxial tension: elastic (E_M, nu_M) or, with loading.protocol "
+        "= \"failure\", to failure (RDEF, DDZM, contact); written to HDF5 (H5MD) with an "
+        "XDMF companion");
     std::string config_path, output;
     std::vector<std::string> overrides;
     bool json = false, quiet = false;
@@ -394,6 +499,12 @@ int main(int argc, char** argv) {
         ->take_all();
     run->add_flag("--json", json, "print the summary as JSON");
     run->add_flag("-q,--quiet", quiet, "no progress bar");
+    std::string png;
+    run->add_option("--png", png,
+                    "loading.protocol = \"failure\": also draw the final crack pattern over the "
+                    "<sigma_h>+ field to this PNG");
+    std::optional<std::int64_t> run_seed;
+    run->add_option("--seed", run_seed, "packing seed (overrides packing.seed)");
 
     auto* pack = app.add_subcommand(
         "pack", "Generate a Lubachevsky-Stillinger packing (with holes and fibres), bond it, "
@@ -458,8 +569,11 @@ int main(int argc, char** argv) {
     }
 
     try {
-        if (*run)
-            return run_command(config_path, output, overrides, json, quiet);
+        if (*run) {
+            if (run_seed)
+                overrides.push_back("packing.seed=" + std::to_string(*run_seed));
+            return run_command(config_path, output, overrides, json, quiet, png);
+        }
         if (*pack)
             return pack_command(pack_config, pack_output, pack_overrides, pack_seed, pack_json);
         if (*calibrate) {

@@ -77,7 +77,7 @@ Key choice(std::string path, std::string* field, std::string value, std::string 
 
 namespace {
 struct PhaseDefaults {
-    double density, modulus, radius_ratio, strength;
+    double density, modulus, radius_ratio, strength, youngs_modulus;
     std::string what;
 };
 
@@ -101,6 +101,10 @@ std::vector<Key> phase_keys(const std::string& phase, MaterialSettings& m, const
                "sigma_f^mu: a disk fails when its particle sigma_h exceeds it (RDEF, MODEL.md §7); "
                "set by calibration; 0: never fails",
                at_least(0.0)),
+        number(phase + ".youngs_modulus", &m.youngs_modulus, d.youngs_modulus, "Pa",
+               "the macro Young's modulus the beams were calibrated to (written by calibration); "
+               "it converts the interface's sigma_c and G_c to beam units (MODEL.md §7)",
+               above(0.0)),
     };
 }
 } // namespace
@@ -188,12 +192,12 @@ std::vector<Key> declare_keys(RunSettings& s) {
                "seed of the fibre layout stream, independent of packing.seed", between(0, 9e18)),
     };
     for (auto& key : phase_keys("matrix", s.matrix,
-                                {3950.0, 370e9, 1.0, 0.0,
+                                {3950.0, 370e9, 1.0, 0.0, 370e9,
                                  "the matrix: alumina by default (MODEL.md §5); disks outside "
                                  "fibres and beams between them"}))
         keys.push_back(std::move(key));
     for (auto& key : phase_keys("fibre", s.fibre,
-                                {2700.0, 70e9, 1.0, 0.0,
+                                {2700.0, 70e9, 1.0, 0.0, 70e9,
                                  "the fibres: aluminium by default, never failing (MODEL.md §5, "
                                  "§7); disks inside fibre circles and beams between them"}))
         keys.push_back(std::move(key));
@@ -226,6 +230,10 @@ std::vector<Key> declare_keys(RunSettings& s) {
                "a disk belongs to an edge's set when its rim is within depth of that edge",
                between(0.0, 10.0)),
         // [loading] ------------------------------------------------------------------------
+        choice("loading.protocol", &s.loading.protocol, "elastic",
+               "elastic: load, relax and read E_M, nu_M; failure: load at the same rate until "
+               "the specimen fails (RDEF, DDZM, contact; MODEL.md §7) or loading.strain is reached",
+               {"elastic", "failure"}),
         choice("loading.solver", &s.loading.solver, "dynamic",
                "dynamic: explicit damped dynamics through the loading and relaxation (the "
                "solver of failure runs); static: the elastic equilibrium at the final strain, "
@@ -307,6 +315,46 @@ std::vector<Key> declare_keys(RunSettings& s) {
         number("calibration.refine_iterations", &s.calibration.refine_iterations, int64_t{8},
                "iterations", "most regula-falsi refinements of r_mu after the sweep",
                between(0, 100)),
+        // [interface] ----------------------------------------------------------------------
+        number("interface.strength", &s.interface.strength, 150e6, "Pa",
+               "sigma_c: interface traction at damage onset (MODEL.md §7; weak ~0.5, strong ~1.5 "
+               "sigma_t of the matrix)",
+               above(0.0)),
+        number("interface.fracture_energy", &s.interface.fracture_energy, 30.0, "J/m^2",
+               "G_c: energy per unit interface area dissipated to break (MODEL.md §7: 10-50)",
+               above(0.0)),
+        number("interface.mode_mixity", &s.interface.mode_mixity, 1.0, "1",
+               "beta of the equivalent opening sqrt(dn^2 + beta^2 dt^2)", at_least(0.0)),
+        choice("interface.softening", &s.interface.softening, "exponential",
+               "damage law after onset (MODEL.md §7)", {"exponential", "bilinear"}),
+        number("interface.break_damage", &s.interface.break_damage, 0.99, "1",
+               "an interface bond breaks when its damage reaches this; delta_f is set so that "
+               "the work to the break is G_c",
+               open_closed(0.0, 1.0)),
+        // [contact] ------------------------------------------------------------------------
+        number("contact.stiffness_ratio", &s.contact.stiffness_ratio, 1.0, "1",
+               "normal contact stiffness k_n over the mean axial beam stiffness E S/L0 (MODEL.md "
+               "§4)",
+               above(0.0)),
+        number("contact.friction", &s.contact.friction, 0.0, "1", "Coulomb coefficient mu_c",
+               at_least(0.0)),
+        number("contact.tangential_ratio", &s.contact.tangential_ratio, 0.5, "1",
+               "tangential over normal contact stiffness (used with friction)", above(0.0)),
+        number("contact.damping", &s.contact.damping, 0.0, "1",
+               "fraction of critical damping of the normal contact spring", between(0.0, 1.0)),
+        number("contact.skin", &s.contact.skin, 0.4, "mean radii",
+               "Verlet skin of the contact neighbour list", above(0.0)),
+        // [failure] ------------------------------------------------------------------------
+        number("failure.check_every", &s.failure.check_every, int64_t{10}, "steps",
+               "n_check: steps between two RDEF snapshots of the particle stresses (MODEL.md §7)",
+               between(1, 1e9)),
+        number("failure.stop_load_drop", &s.failure.stop_load_drop, 0.3, "1",
+               "the run stops once the load falls below this fraction of its peak",
+               between(0.0, 1.0)),
+        number("failure.energy_blowup", &s.failure.energy_blowup, 10.0, "1",
+               "the run is unstable (status, not a crash) when the kinetic energy exceeds this "
+               "times the external work",
+               above(0.0)),
         // [stress] -------------------------------------------------------------------------
         number("stress.grid_cell", &s.stress.grid_cell, 5.0, "mean diameters",
                "side h of the square cells of the mesoscale Love-Weber stress written with a "

@@ -61,7 +61,8 @@ std::string material_toml(const MaterialRecord& m) {
       << "density = " << format_number(s.matrix.density) << "\n"
       << "beam_modulus = " << format_number(r.beam_modulus) << "\n"
       << "beam_radius_ratio = " << format_number(r.radius_ratio) << "\n"
-      << "strength = " << format_number(r.strength) << "\n\n"
+      << "strength = " << format_number(r.strength) << "\n"
+      << "youngs_modulus = " << format_number(c.youngs_modulus) << "\n\n"
       << "[calibration]\n"
       << "name = " << quoted(m.name) << "\n"
       << "ok = " << (r.ok ? "true" : "false") << "\n";

@@ -4,10 +4,12 @@ add_library(cdem_core
   bonding.cpp
   lattice.cpp
   mesoscale.cpp
+  fracture.cpp
   geometry.cpp
   hole_concentration.cpp
   interface.cpp
   packing.cpp
+  rdef.cpp
   specimen.cpp
   static_solve.cpp
   stress.cpp

@@ -28,7 +28,9 @@ std::vector<BrokenBond> break_bonds_of(Bonds& b, const Particles& p,
             continue;
         if (!failed[static_cast<std::size_t>(b.i[k])] && !failed[static_cast<std::size_t>(b.j[k])])
             continue;
-        out.push_back({static_cast<std::int32_t>(k), bond_response(b, p, k).energy});
+        // a damaged interface bond holds (1 − D) of the beam's energy (MODEL.md §7)
+        out.push_back(
+            {static_cast<std::int32_t>(k), (1.0 - b.damage[k]) * bond_response(b, p, k).energy});
         b.state[k] = BondState::broken;
     }
     return out;

@@ -24,6 +24,7 @@ struct MaterialSettings {
     double beam_modulus;      // E_μ [Pa]
     double beam_radius_ratio; // r̃_μ [-], MODEL.md §3
     double strength;          // σ_f^μ [Pa]: RDEF threshold on the particle σ_h (matrix only)
+    double youngs_modulus;    // macro E the phase was calibrated to [Pa]: scales the interface
 };
 
 // Lubachevsky–Stillinger packing (MODEL.md §2), in reduced units where R̄ = 1 and kT = 1.
@@ -86,6 +87,7 @@ struct BoundarySettings {
 };
 
 struct LoadingSettings {
+    std::string protocol;      // "elastic" (load, relax, read moduli) or "failure" (MODEL.md §7)
     std::string solver;        // "dynamic" (explicit, damped) or "static" (core/static_solve.hpp)
     double strain;             // imposed nominal strain ε_xx at the end of loading
     double duration;           // loading phase in elastic transit times T = L/c (MODEL.md §4)
@@ -96,6 +98,32 @@ struct LoadingSettings {
     std::int64_t relax_steps;  // > 0: most steps held, overriding relax_duration
     double relax_tolerance;    // relaxation ends when the unbalanced force ratio falls below
     std::int64_t record_every; // steps between two samples of the curve
+};
+
+// The fibre–matrix interface (DDZM, MODEL.md §7), in macro units: σ_c a traction, G_c an energy
+// per unit interface area; runs convert them to each bond's beam units (core/fracture.cpp).
+struct InterfaceSettings {
+    double strength;        // σ_c [Pa]
+    double fracture_energy; // G_c [J/m²]
+    double mode_mixity;     // β of δ_eq = √(δ_n² + β² δ_t²)
+    std::string softening;  // "exponential" or "bilinear"
+    double break_damage;    // the bond breaks at D ≥ this
+};
+
+// Contact between unbonded disks (MODEL.md §4).
+struct ContactSettings {
+    double stiffness_ratio;  // k_n over the mean axial beam stiffness E S/L0
+    double friction;         // μ_c
+    double tangential_ratio; // k_t / k_n
+    double damping;          // ζ, fraction of critical damping of the normal spring
+    double skin;             // Verlet skin [mean radii]
+};
+
+// Loading to failure (MODEL.md §7, §9): RDEF checks and the stop criteria.
+struct FailureSettings {
+    std::int64_t check_every; // n_check: steps between two RDEF snapshots
+    double stop_load_drop;    // stop once the load is below this fraction of the peak
+    double energy_blowup;     // unstable when kinetic energy exceeds this × the external work
 };
 
 // Calibration of the beam parameters to macro targets (MODEL.md §5): read by `cdem calibrate`,
@@ -128,6 +156,9 @@ struct RunSettings {
     LoadingSettings loading;
     StressSettings stress;
     CalibrationSettings calibration;
+    InterfaceSettings interface;
+    ContactSettings contact;
+    FailureSettings failure;
 };
 
 } // namespace cdem

@@ -58,10 +58,11 @@ void clear_forces(Particles& p) {
     std::fill(p.torque.begin(), p.torque.end(), 0.0);
 }
 
-void accumulate_beam_forces(const Bonds& b, Particles& p) {
+void accumulate_beam_forces(const Bonds& b, Particles& p, bool skip_interface) {
     const std::size_t n = b.size();
     for (std::size_t k = 0; k < n; ++k) {
-        if (b.state[k] != BondState::intact)
+        if (b.state[k] != BondState::intact ||
+            (skip_interface && b.family[k] == BondFamily::interface))
             continue;
         const std::int32_t i = b.i[k], j = b.j[k];
         const BeamResponse r = bond_response(b, p, k);
@@ -111,20 +112,26 @@ inline double free_dof(std::uint8_t held, std::uint8_t bit) {
 }
 } // namespace
 
-void apply_damping(Particles& p, const Damping& d) {
+double apply_damping(Particles& p, const Damping& d) {
     if (d.local == 0.0 && d.viscous == 0.0)
-        return;
+        return 0.0;
     const std::size_t n = p.size();
+    double power = 0.0;
     for (std::size_t k = 0; k < n; ++k) {
         const std::uint8_t held = p.held[k];
-        p.fx[k] += free_dof(held, dof::x) * (local_damping_force(p.fx[k], p.vx[k], d.local) -
-                                             d.viscous * p.mass[k] * p.vx[k]);
-        p.fy[k] += free_dof(held, dof::y) * (local_damping_force(p.fy[k], p.vy[k], d.local) -
-                                             d.viscous * p.mass[k] * p.vy[k]);
-        p.torque[k] +=
+        const double fx = free_dof(held, dof::x) * (local_damping_force(p.fx[k], p.vx[k], d.local) -
+                                                    d.viscous * p.mass[k] * p.vx[k]);
+        const double fy = free_dof(held, dof::y) * (local_damping_force(p.fy[k], p.vy[k], d.local) -
+                                                    d.viscous * p.mass[k] * p.vy[k]);
+        const double mz =
             free_dof(held, dof::rotation) * (local_damping_force(p.torque[k], p.omega[k], d.local) -
                                              d.viscous * p.inertia[k] * p.omega[k]);
+        p.fx[k] += fx;
+        p.fy[k] += fy;
+        p.torque[k] += mz;
+        power -= fx * p.vx[k] + fy * p.vy[k] + mz * p.omega[k];
     }
+    return power;
 }
 
 void kick(Particles& p, double dt) {
@@ -135,8 +142,20 @@ void kick(Particles& p, double dt) {
 }
 
 void compute_initial_forces(Model& m) {
+    if (m.contact.enabled) {
+        move_tools(m.contact.tools, m.time, 0.0);
+        update_contacts(m.contact.list, m.particles, m.bonds);
+    }
     clear_forces(m.particles);
-    accumulate_beam_forces(m.bonds, m.particles);
+    accumulate_beam_forces(m.bonds, m.particles, m.interface.enabled);
+    if (m.interface.enabled)
+        accumulate_interface_forces(m.bonds, m.particles, m.interface.law, m.step,
+                                    m.interface.events);
+    // dt = 0: no tangential spring or dashpot history advances
+    if (m.contact.enabled) {
+        accumulate_contact_forces(m.contact.list, m.particles, m.contact.law, 0.0);
+        accumulate_tool_forces(m.contact.tools, m.particles, m.contact.law, 0.0);
+    }
     apply_point_loads(m.loads, m.particles);
     measure_reactions(m.boundaries, m.particles);
 }
@@ -167,8 +186,8 @@ double kinetic_energy(const Particles& p) {
 double beam_strain_energy(const Bonds& b, const Particles& p) {
     double e = 0.0;
     for (std::size_t k = 0; k < b.size(); ++k) {
-        if (b.state[k] == BondState::intact)
-            e += bond_response(b, p, k).energy;
+        if (b.state[k] == BondState::intact) // (1 − D): damaged interface bonds, MODEL.md §7
+            e += (1.0 - b.damage[k]) * bond_response(b, p, k).energy;
     }
     return e;
 }

@@ -19,26 +19,39 @@ void prescribe_boundary_velocities(std::vector<BoundarySet>& sets, Particles& p,
 void kick_and_drift(Particles& p, double dt);
 // Stage 3.
 void clear_forces(Particles& p);
-// Stage 4: the one loop over beams (MODEL.md §3). Broken bonds carry no force.
-void accumulate_beam_forces(const Bonds& b, Particles& p);
+// Stage 4: the one loop over beams (MODEL.md §3). Broken bonds carry no force; with
+// skip_interface the interface family is left to its own loop (accumulate_interface_forces).
+void accumulate_beam_forces(const Bonds& b, Particles& p, bool skip_interface = false);
 // Stage 5.
 void apply_point_loads(const std::vector<PointLoad>& loads, Particles& p);
 // Stage 6: reaction of each set = −(sum of internal and external forces on its members), read
 // before damping so that it is the force the support applies to the specimen.
 void measure_reactions(std::vector<BoundarySet>& sets, const Particles& p);
 // Stage 7: Cundall local damping F −= α |F| sign(v) per free DOF, then global viscous F −= c m v.
-void apply_damping(Particles& p, const Damping& d);
+// Returns the power the damping forces take out, −Σ f_d · v ≥ 0 [W], for the energy balance.
+double apply_damping(Particles& p, const Damping& d);
 // Stage 8: second half kick of the free DOFs.
 void kick(Particles& p, double dt);
 
 inline void step(Model& m) {
     prescribe_boundary_velocities(m.boundaries, m.particles, m.time, m.dt);
     kick_and_drift(m.particles, m.dt);
+    if (m.contact.enabled) {
+        move_tools(m.contact.tools, m.time, m.dt);
+        update_contacts(m.contact.list, m.particles, m.bonds);
+    }
     clear_forces(m.particles);
-    accumulate_beam_forces(m.bonds, m.particles);
+    accumulate_beam_forces(m.bonds, m.particles, m.interface.enabled);
+    if (m.interface.enabled)
+        accumulate_interface_forces(m.bonds, m.particles, m.interface.law, m.step + 1,
+                                    m.interface.events);
+    if (m.contact.enabled) {
+        accumulate_contact_forces(m.contact.list, m.particles, m.contact.law, m.dt);
+        accumulate_tool_forces(m.contact.tools, m.particles, m.contact.law, m.dt);
+    }
     apply_point_loads(m.loads, m.particles);
     measure_reactions(m.boundaries, m.particles);
-    apply_damping(m.particles, m.damping);
+    m.damping_work += m.dt * apply_damping(m.particles, m.damping);
     kick(m.particles, m.dt);
     m.time += m.dt;
     ++m.step;
@@ -52,6 +65,7 @@ void compute_initial_forces(Model& m);
 double stable_time_step(const Particles& p, const Bonds& b, double safety);
 
 double kinetic_energy(const Particles& p);
+// Σ (1 − D) U over intact bonds [J] (D = 0 but for damaged interface bonds).
 double beam_strain_energy(const Bonds& b, const Particles& p);
 
 } // namespace cdem

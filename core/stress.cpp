@@ -61,7 +61,9 @@ ParticleStresses particle_stresses(const Particles& p, const Bonds& b, double th
 Tensor2 bond_virial(const Bonds& b, const Particles& p, std::size_t k) {
     const double lx = p.x[b.j[k]] - p.x[b.i[k]], ly = p.y[b.j[k]] - p.y[b.i[k]];
     const BeamResponse r = bond_response(b, p, k);
-    return {lx * r.fx, 0.5 * (lx * r.fy + ly * r.fx), ly * r.fy};
+    // a damaged interface bond carries (1 − D) of the beam force (MODEL.md §7); D = 0 elsewhere
+    const double intact = 1.0 - b.damage[k];
+    return {intact * lx * r.fx, intact * 0.5 * (lx * r.fy + ly * r.fx), intact * ly * r.fy};
 }
 
 Tensor2 volume_weighted_sum(const ParticleStresses& s) {

@@ -97,4 +97,10 @@ inline constexpr const char* curve_unbalanced = "unbalanced_force_ratio";
 inline constexpr const char* calibration_packings = "/packings"; // [packing] columns
 inline constexpr const char* calibration_result = "/result";     // attributes
 
+// A failure run (core/fracture.hpp): the event log, a column per field, in event order; per-disk
+// failed flags; per-bond interface damage.
+inline constexpr const char* events = "/events";
+inline constexpr const char* failed = "failed";      // [particle]: 1 if RDEF failed the disk
+inline constexpr const char* bond_damage = "damage"; // [bond]: D of the DDZM law
+
 } // namespace cdem::layout

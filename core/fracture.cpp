@@ -1,0 +1,260 @@
+#include "fracture.hpp"
+
+#include "bonding.hpp"
+#include "contact.hpp"
+#include "interface.hpp"
+#include "rdef.hpp"
+#include "step.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+namespace cdem {
+
+const char* event_kind_name(FailureEvent::Kind k) {
+    switch (k) {
+    case FailureEvent::Kind::matrix_failure:
+        return "matrix_failure";
+    case FailureEvent::Kind::interface_onset:
+        return "interface_onset";
+    case FailureEvent::Kind::interface_break:
+        return "interface_break";
+    }
+    return "?";
+}
+
+namespace {
+
+constexpr double not_yet = std::numeric_limits<double>::quiet_NaN();
+enum SetId : std::size_t { left = 0, right = 1 };
+
+// MODEL.md §7's interface in beam units. The law compares the beam's axial stress N/S with σ_c
+// and books energy per beam section S; a bond of macro stiffness E_int over a tributary area A_b
+// and length L0 has E_μ S = E_int A_b, so tractions and energies per unit area scale by
+// λ = E_μ/E_int, with E_int = 2 E_m E_f/(E_m + E_f) of the macro moduli (two half-beams in
+// series) and E_μ that of the interface beams.
+InterfaceLaw interface_law_in_beam_units(const RunSettings& s, const Bonds& b) {
+    const double em = s.matrix.youngs_modulus, ef = s.fibre.youngs_modulus;
+    const double macro = 2.0 * em * ef / (em + ef);
+    double micro = 0.0;
+    for (std::size_t k = 0; k < b.size(); ++k)
+        if (b.family[k] == BondFamily::interface) {
+            micro = b.modulus[k];
+            break;
+        }
+    const double lambda = micro / macro;
+    const auto softening = softening_from_name(s.interface.softening);
+    if (!softening)
+        throw std::invalid_argument("interface.softening = \"" + s.interface.softening +
+                                    "\": accepted exponential, bilinear");
+    return {s.interface.strength * lambda, s.interface.fracture_energy * lambda,
+            s.interface.mode_mixity, *softening, s.interface.break_damage};
+}
+
+// Kinetic energy of the free DOFs: the prescribed ones are driven by the boundary motion, whose
+// inertia the measured reactions (internal forces only) do not include, so their kinetic energy
+// is not paid by the external work of the balance.
+double free_kinetic_energy(const Particles& p) {
+    double e = 0.0;
+    for (std::size_t k = 0; k < p.size(); ++k) {
+        const std::uint8_t held = p.held[k];
+        const double vx = (held & dof::x) ? 0.0 : p.vx[k], vy = (held & dof::y) ? 0.0 : p.vy[k],
+                     w = (held & dof::rotation) ? 0.0 : p.omega[k];
+        e += 0.5 * (p.mass[k] * (vx * vx + vy * vy) + p.inertia[k] * w * w);
+    }
+    return e;
+}
+
+double pulled_displacement(const Model& m) {
+    const BoundarySet& set = m.boundaries[right];
+    return set.motion.ux * motion_fraction(set.motion, m.time);
+}
+
+} // namespace
+
+FractureResult run_to_failure(const RunSettings& s, Specimen specimen, const Progress& progress) {
+    FractureResult out;
+    double hole_area = 0.0;
+    for (const Circle& h : specimen.holes)
+        hole_area += std::numbers::pi * h.radius * h.radius;
+    Model m = build_tension_model(s, std::move(specimen));
+    Particles& p = m.particles;
+    const Bounds box = specimen_bounds(p);
+    out.width = box.xmax - box.xmin;
+    out.height = box.ymax - box.ymin;
+    out.schedule = loading_schedule(s.loading, m, s.specimen.thickness);
+
+    // Contact after failure (MODEL.md §4): k_n from the intact beams, Δt bounded by it too.
+    m.contact.enabled = true;
+    m.contact.law = {s.contact.stiffness_ratio * mean_axial_stiffness(m.bonds), s.contact.friction,
+                     s.contact.tangential_ratio, s.contact.damping};
+    m.contact.list = make_contacts(p, s.contact.skin);
+    m.dt = std::min(m.dt, stable_contact_time_step(p, m.contact.law, s.solver.time_step_safety));
+    // The boundary motion was timed with build_tension_model's Δt: keep its duration in seconds.
+    out.time_step = m.dt;
+    const bool has_interface = std::any_of(m.bonds.family.begin(), m.bonds.family.end(),
+                                           [](BondFamily f) { return f == BondFamily::interface; });
+    if (has_interface) {
+        m.interface.enabled = true;
+        m.interface.law = interface_law_in_beam_units(s, m.bonds);
+        validate_interface_law(m.interface.law, m.bonds);
+    }
+    std::int64_t interface_bonds = 0;
+    for (auto f : m.bonds.family)
+        interface_bonds += f == BondFamily::interface;
+
+    const double duration = m.boundaries[right].motion.duration;
+    const auto total = static_cast<std::int64_t>(std::ceil(duration / m.dt));
+    out.failed.assign(p.size(), 0);
+    std::vector<std::uint8_t> eligible(p.size());
+    for (std::size_t k = 0; k < p.size(); ++k)
+        eligible[k] = p.phase[k] == Phase::matrix && p.held[k] == 0;
+    const ParticleVolume convention = particle_volume(s.stress.particle_volume);
+    const Box region{box.xmin, box.ymin, box.xmax, box.ymax};
+
+    FractureReport& r = out.report;
+    r = {};
+    r.status = "max_strain";
+    r.first_matrix_failure_load = r.first_interface_onset_load = r.first_interface_break_load =
+        not_yet;
+    r.first_mechanism = "none";
+    double external_work = 0.0, fracture_energy = 0.0;
+    double previous_reaction = 0.0, previous_displacement = 0.0;
+    auto load = [&] { return m.boundaries[right].reaction_x; };
+    auto sample = [&] {
+        const double elastic = beam_strain_energy(m.bonds, p) + m.contact.list.elastic_energy;
+        out.curve.push_back({m.step, m.time, pulled_displacement(m), load(), free_kinetic_energy(p),
+                             elastic, external_work, m.damping_work, fracture_energy,
+                             interface_dissipated_energy(m.bonds),
+                             m.contact.list.friction_work + m.contact.list.damping_work});
+    };
+    auto event = [&](FailureEvent::Kind kind, std::int32_t id, double x, double y, double value) {
+        out.events.push_back(
+            {kind, m.step, m.time, id, x, y, value, load(), pulled_displacement(m)});
+        const double f = load();
+        if (kind == FailureEvent::Kind::matrix_failure && std::isnan(r.first_matrix_failure_load))
+            r.first_matrix_failure_load = f;
+        if (kind == FailureEvent::Kind::interface_onset && std::isnan(r.first_interface_onset_load))
+            r.first_interface_onset_load = f;
+        if (kind == FailureEvent::Kind::interface_break && std::isnan(r.first_interface_break_load))
+            r.first_interface_break_load = f;
+        if (r.first_mechanism == "none")
+            r.first_mechanism =
+                kind == FailureEvent::Kind::matrix_failure ? "matrix_failure" : "interface_onset";
+    };
+
+    compute_initial_forces(m);
+    m.interface.events.clear();
+    previous_reaction = load();
+    sample();
+    std::int64_t broken_interface_at_peak = 0, broken_interface = 0;
+    while (m.step < total) {
+        step(m);
+        const double u = pulled_displacement(m);
+        external_work += 0.5 * (previous_reaction + load()) * (u - previous_displacement);
+        previous_reaction = load();
+        previous_displacement = u;
+        for (const auto& e : m.interface.events) {
+            const auto k = static_cast<std::size_t>(e.bond);
+            const auto i = static_cast<std::size_t>(m.bonds.i[k]),
+                       j = static_cast<std::size_t>(m.bonds.j[k]);
+            const bool broke = e.kind == InterfaceEvent::Kind::broken;
+            broken_interface += broke;
+            event(broke ? FailureEvent::Kind::interface_break : FailureEvent::Kind::interface_onset,
+                  e.bond, 0.5 * (p.x[i] + p.x[j]), 0.5 * (p.y[i] + p.y[j]), e.damage);
+        }
+        m.interface.events.clear();
+        if (m.step % s.failure.check_every == 0 && s.matrix.strength > 0.0) {
+            // RDEF on one snapshot (MODEL.md §7), disks in index order.
+            const ParticleStresses stresses = particle_stresses(
+                p, m.bonds, s.specimen.thickness, particle_areas(p, convention, region, hole_area));
+            const auto failures = rdef_failures(p, stresses, s.matrix.strength, eligible);
+            if (!failures.empty()) {
+                for (const auto& f : failures) {
+                    const auto k = static_cast<std::size_t>(f.disk);
+                    out.failed[k] = 1;
+                    eligible[k] = 0;
+                    event(FailureEvent::Kind::matrix_failure, f.disk, p.x[k], p.y[k], f.sigma_h);
+                }
+                for (const auto& b : break_bonds_of(m.bonds, p, out.failed)) {
+                    fracture_energy += b.energy;
+                    broken_interface +=
+                        m.bonds.family[static_cast<std::size_t>(b.bond)] == BondFamily::interface;
+                }
+                m.contact.list.invalidate();
+            }
+        }
+        const double f = load();
+        if (f > r.peak_load) {
+            r.peak_load = f;
+            r.displacement_at_peak = u;
+            broken_interface_at_peak = broken_interface;
+        }
+        if (m.step % s.loading.record_every == 0) {
+            sample();
+            if (progress)
+                progress(m.step, total);
+            const double k = out.curve.back().kinetic;
+            if (!std::isfinite(k) || !std::isfinite(f) ||
+                (external_work > 0.0 && k > s.failure.energy_blowup * external_work)) {
+                r.status = "unstable";
+                r.message = std::isfinite(k) ? "kinetic energy above failure.energy_blowup times "
+                                               "the external work"
+                                             : "non-finite state";
+                break;
+            }
+        }
+        const bool has_failed = !out.events.empty();
+        if (has_failed && r.peak_load > 0.0 && f < s.failure.stop_load_drop * r.peak_load) {
+            r.status = "failed";
+            break;
+        }
+    }
+    if (out.curve.back().step != m.step)
+        sample();
+    if (progress)
+        progress(total, total);
+
+    const FractureSample& last = out.curve.back();
+    const double dissipated =
+        last.damping_work + last.fracture_energy + last.interface_energy + last.contact_work;
+    r.energy_balance_error =
+        last.external_work > 0.0
+            ? std::abs(last.external_work - (last.elastic + last.kinetic + dissipated)) /
+                  last.external_work
+            : 0.0;
+    r.fracture_energy = last.fracture_energy;
+    r.interface_energy = last.interface_energy;
+    r.main_dissipation = r.interface_energy > r.fracture_energy ? "debonding" : "matrix_failure";
+    for (std::size_t k = 0; k < m.bonds.size(); ++k) {
+        if (m.bonds.state[k] != BondState::broken)
+            continue;
+        switch (m.bonds.family[k]) {
+        case BondFamily::matrix:
+            ++r.broken_matrix_bonds;
+            break;
+        case BondFamily::interface:
+            ++r.broken_interface_bonds;
+            break;
+        case BondFamily::fibre:
+            ++r.broken_fibre_bonds;
+            break;
+        }
+    }
+    r.failed_disks = std::count(out.failed.begin(), out.failed.end(), std::uint8_t{1});
+    r.debonded_fraction_at_peak =
+        interface_bonds > 0
+            ? static_cast<double>(broken_interface_at_peak) / static_cast<double>(interface_bonds)
+            : 0.0;
+    r.steps = m.step;
+    r.contact_builds = m.contact.list.builds;
+    out.stresses = particle_stresses(p, m.bonds, s.specimen.thickness,
+                                     particle_areas(p, convention, region, hole_area));
+    out.final_state = std::move(m);
+    return out;
+}
+
+} // namespace cdem
