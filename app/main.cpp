@@ -430,6 +430,12 @@ int validate_command(const std::vector<std::string>& names, bool json, bool full
             options.calibrated.push_back(load_settings(
                 std::string("configs/calibration/") + material + ".toml",
                 {std::string("matrix.file=configs/materials/") + material + ".toml"}));
+    // The failure checks run on the shipped cases (from the repository root).
+    for (const char* name : {"single_fibre", "plate_with_hole"}) {
+        const std::string file = std::string("configs/cases/") + name + ".toml";
+        if (std::filesystem::exists(file))
+            options.cases.emplace(name, load_settings(file, {}));
+    }
     const auto cases = cdem::verification_cases(cdem::config::defaults(), options);
     std::vector<const cdem::VerificationCase*> chosen;
     for (const auto& n : names) {

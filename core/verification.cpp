@@ -2,7 +2,9 @@
 
 #include "bonding.hpp"
 #include "calibration.hpp"
+#include "fracture.hpp"
 #include "hole_concentration.hpp"
+#include "interface.hpp"
 #include "seeds.hpp"
 #include "specimen.hpp"
 #include "step.hpp"
@@ -136,6 +138,15 @@ std::string with_scatter(const std::string& quantity, const Statistic& s, std::s
     return quantity + text;
 }
 } // namespace
+
+// The single fibre at CI size (600 disks, the fibre radius scaled to keep V_f), or as shipped.
+static RunSettings small_case(RunSettings s, const VerificationOptions& options) {
+    if (!options.full) {
+        s.fibres.radius *= std::sqrt(600.0 / static_cast<double>(s.packing.disks));
+        s.packing.disks = 600;
+    }
+    return s;
+}
 
 RunSettings reduced_calibration_settings(const RunSettings& defaults) {
     RunSettings s = defaults;
@@ -336,6 +347,93 @@ std::vector<VerificationResult> verify_cell_size(const RunSettings& defaults, bo
     return out;
 }
 
+VerificationResult verify_ddzm_bond(const std::string& softening) {
+    // Two disks, a fibre one held, a matrix one pulled along the bond in small steps until the
+    // bond breaks; W = ∫ F dδ by the trapezoid rule against G_c S (MODEL.md §7).
+    Model m;
+    m.particles.add(0.0, 0.0, 5e-6, 3950.0, 1.0, Phase::fibre);
+    m.particles.add(1e-5, 0.0, 5e-6, 3950.0, 1.0, Phase::matrix);
+    add_beams(m.particles, {{0, 1}}, {1e16, 0.7}, m.bonds);
+    const InterfaceLaw law{150e6 * 1e5, 30.0 * 1e5, 1.0,
+                           softening == "bilinear" ? Softening::bilinear : Softening::exponential,
+                           0.99};
+    validate_interface_law(law, m.bonds);
+    const double delta0 = law.strength * m.bonds.length0[0] / m.bonds.modulus[0];
+    std::vector<InterfaceEvent> events;
+    double work = 0.0, previous = 0.0, opening = 0.0;
+    const double step = delta0 / 400.0;
+    for (int k = 0; k < 1000000 && m.bonds.state[0] == BondState::intact; ++k) {
+        opening += step;
+        m.particles.x[1] = m.particles.x0[1] + opening;
+        clear_forces(m.particles);
+        accumulate_interface_forces(m.bonds, m.particles, law, k, events);
+        const double force = m.particles.fx[0]; // the pull transmitted to the held disk
+        work += 0.5 * (previous + force) * step;
+        previous = force;
+    }
+    const double expected = law.fracture_energy * m.bonds.area[0];
+    return judged("ddzm_bond." + softening, "work to break over G_c S [-]", work / expected, 1.0,
+                  0.02);
+}
+
+std::vector<VerificationResult> verify_energy_balance(const RunSettings& single_fibre) {
+    const FractureResult r = run_to_failure(single_fibre, build_specimen(single_fibre));
+    return {judged("energy_balance", "|W - (U + K + D)| / W at the end [-]",
+                   r.report.energy_balance_error, 0.0, 0.05)};
+}
+
+std::vector<VerificationResult> verify_plate_hole_crack(const RunSettings& plate,
+                                                        std::int64_t seeds) {
+    // Initiation at the hole edge within ±20° of θ = ±90° from the load axis (MODEL.md §8).
+    std::vector<double> hits(static_cast<std::size_t>(seeds)), angles(hits.size());
+#pragma omp parallel for schedule(dynamic)
+    for (std::int64_t k = 0; k < seeds; ++k) {
+        RunSettings s = plate;
+        s.packing.seed = plate.packing.seed + k;
+        const Specimen specimen = build_specimen(s);
+        const Circle hole = specimen.holes.front();
+        const FractureResult r = run_to_failure(s, specimen);
+        double angle = std::numeric_limits<double>::quiet_NaN();
+        for (const auto& e : r.events)
+            if (e.kind == FailureEvent::Kind::matrix_failure) {
+                angle = std::abs(std::atan2(e.y - hole.y, e.x - hole.x)) * 180.0 / std::numbers::pi;
+                break;
+            }
+        angles[static_cast<std::size_t>(k)] = angle;
+        hits[static_cast<std::size_t>(k)] = std::abs(angle - 90.0) <= 20.0 ? 1.0 : 0.0;
+    }
+    double count = 0.0;
+    for (double h : hits)
+        count += h;
+    const Statistic a = statistic(angles);
+    const double needed = std::ceil(0.9 * static_cast<double>(seeds));
+    VerificationResult r =
+        judged("plate_hole_crack.initiation",
+               with_scatter("seeds initiating within 20 deg of 90 deg at the hole [-]", a,
+                            static_cast<std::size_t>(seeds)),
+               count, needed, 0.0);
+    r.pass = count >= needed;
+    return {r};
+}
+
+std::vector<VerificationResult> verify_fibre_competition(const RunSettings& single_fibre) {
+    // MODEL.md §7: with a strong interface (1.5 σ_t) the matrix fails first, with a weak one
+    // (0.5 σ_t) the interface starts debonding first.
+    std::vector<VerificationResult> out;
+    for (const auto& [label, strength, expected] : {std::tuple{"strong", 450e6, "matrix_failure"},
+                                                    std::tuple{"weak", 150e6, "interface_onset"}}) {
+        RunSettings s = single_fibre;
+        s.interface.strength = strength;
+        const FractureResult r = run_to_failure(s, build_specimen(s));
+        const bool pass = r.report.first_mechanism == expected;
+        out.push_back({std::string("fibre_competition.") + label,
+                       "first mechanism is " + std::string(expected) + " (1 = yes; got " +
+                           r.report.first_mechanism + ") [-]",
+                       pass ? 1.0 : 0.0, 1.0, 0.0, pass});
+    }
+    return out;
+}
+
 std::vector<VerificationCase> verification_cases(const RunSettings& defaults,
                                                  const VerificationOptions& options) {
     auto one = [](VerificationResult (*f)()) {
@@ -368,6 +466,40 @@ std::vector<VerificationCase> verification_cases(const RunSettings& defaults,
          "uniform tension of a 3000-disk packing (static): CoV of sigma_h at the particle scale "
          "and on grids of h = 1..16 mean diameters; it must fall as h grows; --full: 10^4 disks",
          [defaults, options] { return verify_cell_size(defaults, options.full); }},
+        {"ddzm_bond",
+         "one interface bond opened monotonically to its break at D = 0.99: work vs G_c S, "
+         "exponential and bilinear softening",
+         [] {
+             return std::vector<VerificationResult>{verify_ddzm_bond("exponential"),
+                                                    verify_ddzm_bond("bilinear")};
+         }},
+        {"energy_balance",
+         "a small single-fibre specimen (configs/cases/single_fibre.toml, 600 disks) loaded to "
+         "failure: external work vs elastic + kinetic + dissipated energy within 5 %",
+         [options] {
+             if (!options.cases.count("single_fibre"))
+                 return std::vector<VerificationResult>{};
+             return verify_energy_balance(small_case(options.cases.at("single_fibre"), options));
+         }},
+        {"plate_hole_crack",
+         "plate with a hole loaded to failure: the first matrix failure within 20 deg of 90 deg "
+         "from the load, in 9 of 10 seeds (CI: 3 seeds of 2500 disks; --full: 10 of 10^4)",
+         [options] {
+             if (!options.cases.count("plate_with_hole"))
+                 return std::vector<VerificationResult>{};
+             RunSettings s = options.cases.at("plate_with_hole");
+             if (!options.full)
+                 s.packing.disks = 2500;
+             return verify_plate_hole_crack(s, options.full ? 10 : 3);
+         }},
+        {"fibre_competition",
+         "single fibre with a strong (450 MPa) and a weak (150 MPa) interface: matrix failure, "
+         "then debonding, comes first",
+         [options] {
+             if (!options.cases.count("single_fibre"))
+                 return std::vector<VerificationResult>{};
+             return verify_fibre_competition(small_case(options.cases.at("single_fibre"), options));
+         }},
         {"kirsch",
          "plate with a hole (a/W = 0.1), elastic: concentration, angle and decay of sigma_h at "
          "the grid and particle scales, 3 packings of 4000 disks; --full: 5 of 10^4",

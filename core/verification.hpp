@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -79,7 +80,22 @@ struct VerificationOptions {
     bool full = false; // the full sizes instead of CI's reduced ones
     // --full calibration: each shipped calibration config with its material file applied.
     std::vector<RunSettings> calibrated;
+    // The shipped cases by name (configs/cases/NAME.toml), read by the caller: the failure
+    // checks run on them. A check whose case is missing returns no result.
+    std::map<std::string, RunSettings> cases;
 };
+
+// One interface bond opened monotonically to its break (MODEL.md §7): the work against G_c S
+// within 2 %.
+VerificationResult verify_ddzm_bond(const std::string& softening);
+// A run to failure closes W_ext = U + K + D within 5 %.
+std::vector<VerificationResult> verify_energy_balance(const RunSettings& single_fibre);
+// Seeds plate.packing.seed + k, k < seeds: the first matrix failure within 20° of θ = ±90°
+// from the load axis at the hole in at least 90 % of them.
+std::vector<VerificationResult> verify_plate_hole_crack(const RunSettings& plate,
+                                                        std::int64_t seeds);
+// Strong interface: matrix failure first; weak: debonding first.
+std::vector<VerificationResult> verify_fibre_competition(const RunSettings& single_fibre);
 std::vector<VerificationCase> verification_cases(const RunSettings& defaults,
                                                  const VerificationOptions& options = {});
 
