@@ -315,6 +315,33 @@ std::vector<Key> declare_keys(RunSettings& s) {
         number("calibration.refine_iterations", &s.calibration.refine_iterations, int64_t{8},
                "iterations", "most regula-falsi refinements of r_mu after the sweep",
                between(0, 100)),
+        // [case] ---------------------------------------------------------------------------
+        choice("case.kind", &s.test_case.kind, "tension",
+               "what a loading.protocol = \"failure\" run loads (MODEL.md §8, core/fracture.hpp; "
+               "elastic runs are always tension): "
+               "tension pulls the right edge along x to loading.strain (boundary sets); bending "
+               "is 3-point bending on three rigid rollers, two fixed under the bottom face at "
+               "mid-length +- span/2 and one pushed down on the top face at mid-span, with the x "
+               "of the disk under it held against rigid sliding; indentation pushes a rigid "
+               "cylinder down into the top centre of a block whose bottom edge set is held in x "
+               "and y. Tools start just touching and move down by case.displacement over "
+               "loading.duration (loading.strain is not read; the transit time T = L/c is that of "
+               "the length L along x in every case); load = the loading tool's vertical reaction, "
+               "displacement = its travel",
+               {"tension", "bending", "indentation"}),
+        number("case.span", &s.test_case.span, 4.0, "specimen heights",
+               "bending: span S between the two support rollers (MODEL.md §8: S = 4H); it must "
+               "fit in the specimen's length (packing.aspect_ratio > span)",
+               open_closed(0.0, 100.0)),
+        number("case.roller_radius", &s.test_case.roller_radius, 0.25, "specimen heights",
+               "bending: radius of the three rigid rollers", open_closed(0.0, 10.0)),
+        number("case.indenter_radius", &s.test_case.indenter_radius, 0.5, "specimen heights",
+               "indentation: radius of the rigid cylinder", open_closed(0.0, 100.0)),
+        number("case.displacement", &s.test_case.displacement, 0.015, "specimen heights",
+               "bending, indentation: how far the loading tool has moved down at the end of the "
+               "loading (the tools' loading.strain): the run stops there (status max_strain) if "
+               "the load has not dropped before",
+               open_closed(0.0, 1.0)),
         // [interface] ----------------------------------------------------------------------
         number("interface.strength", &s.interface.strength, 150e6, "Pa",
                "sigma_c: interface traction at damage onset (MODEL.md §7; weak ~0.5, strong ~1.5 "

@@ -5,12 +5,15 @@
 #include "interface.hpp"
 #include "rdef.hpp"
 #include "step.hpp"
+#include "tools.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
+#include <string>
 
 namespace cdem {
 
@@ -73,14 +76,101 @@ double pulled_displacement(const Model& m) {
     return set.motion.ux * motion_fraction(set.motion, m.time);
 }
 
+// Height of the centre of a disk tool of radius r at abscissa x that touches the specimen from
+// below (or from above) without overlapping any disk, and the disk it touches.
+struct Placement {
+    double y;
+    std::int32_t disk;
+};
+Placement touching_tool(const Particles& p, double x, double r, bool below, const char* name) {
+    Placement best{0.0, -1};
+    for (std::size_t k = 0; k < p.size(); ++k) {
+        const double reach = r + p.radius[k], dx = p.x[k] - x;
+        if (std::abs(dx) >= reach)
+            continue;
+        // tangent to disk k, pushed off by a gap of 1e-9 R_k so that rounding leaves no overlap
+        const double dy = std::sqrt(reach * reach - dx * dx) + 1e-9 * p.radius[k];
+        const double y = below ? p.y[k] - dy : p.y[k] + dy;
+        if (best.disk < 0 || (below ? y < best.y : y > best.y))
+            best = {y, static_cast<std::int32_t>(k)};
+    }
+    if (best.disk < 0)
+        throw std::invalid_argument(std::string(name) +
+                                    ": no disk within reach of x = " + std::to_string(x) + " m");
+    return best;
+}
+
 } // namespace
+
+LoadCase load_case(const std::string& kind) {
+    if (kind == "tension")
+        return LoadCase::tension;
+    if (kind == "bending")
+        return LoadCase::bending;
+    if (kind == "indentation")
+        return LoadCase::indentation;
+    throw std::invalid_argument("case.kind = \"" + kind +
+                                "\": accepted tension, bending, indentation");
+}
+
+Model build_tool_model(const RunSettings& s, Specimen specimen) {
+    const LoadCase kind = load_case(s.test_case.kind);
+    if (kind == LoadCase::tension)
+        throw std::invalid_argument("build_tool_model: case.kind = \"tension\" has no tools");
+    Model m;
+    m.particles = std::move(specimen.particles);
+    m.bonds = std::move(specimen.bonds);
+    Particles& p = m.particles;
+    m.dt = stable_time_step(p, m.bonds, s.solver.time_step_safety);
+    m.damping = s.solver.damping;
+    const Bounds box = specimen_bounds(p);
+    const double height = box.ymax - box.ymin, xc = 0.5 * (box.xmin + box.xmax);
+
+    const LoadingSchedule schedule = loading_schedule(s.loading, m, s.specimen.thickness);
+    ToolMotion push;
+    push.history = {0.0, -s.test_case.displacement * height,
+                    static_cast<double>(schedule.loading_steps) * m.dt, s.loading.ramp_fraction,
+                    s.loading.ramp_shape == "linear" ? RampShape::linear : RampShape::smooth};
+    auto& tools = m.contact.tools;
+    if (kind == LoadCase::bending) {
+        const double r = s.test_case.roller_radius * height;
+        const double half_span = 0.5 * s.test_case.span * height;
+        if (xc - half_span < box.xmin || xc + half_span > box.xmax) {
+            char text[160];
+            std::snprintf(text, sizeof text,
+                          "case.span = %g specimen heights does not fit in the specimen's length "
+                          "of %.4g heights: lower it or raise packing.aspect_ratio",
+                          s.test_case.span, (box.xmax - box.xmin) / height);
+            throw std::invalid_argument(text);
+        }
+        const Placement top = touching_tool(p, xc, r, false, "loading_roller");
+        tools.push_back(make_disk_tool("loading_roller", xc, top.y, r, push));
+        for (const double sx : {-1.0, 1.0}) {
+            const char* name = sx < 0.0 ? "support_left" : "support_right";
+            const double x = xc + sx * half_span;
+            tools.push_back(make_disk_tool(name, x, touching_tool(p, x, r, true, name).y, r));
+        }
+        m.boundaries = {{"anchor", {top.disk}, dof::x, {}}};
+    } else {
+        const double r = s.test_case.indenter_radius * height;
+        tools.push_back(
+            make_disk_tool("indenter", xc, touching_tool(p, xc, r, false, "indenter").y, r, push));
+        const double depth = s.boundary.depth * 2.0 * mean_radius(p);
+        m.boundaries = {{"base", select_near_edge(p, Edge::bottom, depth), dof::x | dof::y, {}}};
+    }
+    for (const auto& set : m.boundaries)
+        hold(set, p);
+    return m;
+}
 
 FractureResult run_to_failure(const RunSettings& s, Specimen specimen, const Progress& progress) {
     FractureResult out;
     double hole_area = 0.0;
     for (const Circle& h : specimen.holes)
         hole_area += std::numbers::pi * h.radius * h.radius;
-    Model m = build_tension_model(s, std::move(specimen));
+    const bool tool_case = load_case(s.test_case.kind) != LoadCase::tension;
+    Model m = tool_case ? build_tool_model(s, std::move(specimen))
+                        : build_tension_model(s, std::move(specimen));
     Particles& p = m.particles;
     const Bounds box = specimen_bounds(p);
     out.width = box.xmax - box.xmin;
@@ -106,7 +196,8 @@ FractureResult run_to_failure(const RunSettings& s, Specimen specimen, const Pro
     for (auto f : m.bonds.family)
         interface_bonds += f == BondFamily::interface;
 
-    const double duration = m.boundaries[right].motion.duration;
+    const double duration = tool_case ? m.contact.tools[0].motion.history.duration
+                                      : m.boundaries[right].motion.duration;
     const auto total = static_cast<std::int64_t>(std::ceil(duration / m.dt));
     out.failed.assign(p.size(), 0);
     std::vector<std::uint8_t> eligible(p.size());
@@ -123,17 +214,29 @@ FractureResult run_to_failure(const RunSettings& s, Specimen specimen, const Pro
     r.first_mechanism = "none";
     double external_work = 0.0, fracture_energy = 0.0;
     double previous_reaction = 0.0, previous_displacement = 0.0;
-    auto load = [&] { return m.boundaries[right].reaction_x; };
+    // The macro load and displacement: the pulling reaction and the pulled edge's displacement,
+    // or the loading tool's upward reaction (what the disks push it back with) and its travel
+    // down.
+    auto load = [&] {
+        return tool_case ? m.contact.tools[0].reaction_y : m.boundaries[right].reaction_x;
+    };
+    auto displacement = [&] {
+        return tool_case ? -tool_displacement(m.contact.tools[0].motion, m.time).y
+                         : pulled_displacement(m);
+    };
     auto sample = [&] {
-        const double elastic = beam_strain_energy(m.bonds, p) + m.contact.list.elastic_energy;
-        out.curve.push_back({m.step, m.time, pulled_displacement(m), load(), free_kinetic_energy(p),
+        double elastic = beam_strain_energy(m.bonds, p) + m.contact.list.elastic_energy;
+        double contact_work = m.contact.list.friction_work + m.contact.list.damping_work;
+        for (const RigidTool& t : m.contact.tools) {
+            elastic += t.elastic_energy;
+            contact_work += t.friction_work + t.damping_work;
+        }
+        out.curve.push_back({m.step, m.time, displacement(), load(), free_kinetic_energy(p),
                              elastic, external_work, m.damping_work, fracture_energy,
-                             interface_dissipated_energy(m.bonds),
-                             m.contact.list.friction_work + m.contact.list.damping_work});
+                             interface_dissipated_energy(m.bonds), contact_work});
     };
     auto event = [&](FailureEvent::Kind kind, std::int32_t id, double x, double y, double value) {
-        out.events.push_back(
-            {kind, m.step, m.time, id, x, y, value, load(), pulled_displacement(m)});
+        out.events.push_back({kind, m.step, m.time, id, x, y, value, load(), displacement()});
         const double f = load();
         if (kind == FailureEvent::Kind::matrix_failure && std::isnan(r.first_matrix_failure_load))
             r.first_matrix_failure_load = f;
@@ -153,8 +256,15 @@ FractureResult run_to_failure(const RunSettings& s, Specimen specimen, const Pro
     std::int64_t broken_interface_at_peak = 0, broken_interface = 0;
     while (m.step < total) {
         step(m);
-        const double u = pulled_displacement(m);
-        external_work += 0.5 * (previous_reaction + load()) * (u - previous_displacement);
+        const double u = displacement();
+        if (tool_case) {
+            // The supports and the held sets do not move: the work is the tools'.
+            external_work = 0.0;
+            for (const RigidTool& t : m.contact.tools)
+                external_work += t.work;
+        } else {
+            external_work += 0.5 * (previous_reaction + load()) * (u - previous_displacement);
+        }
         previous_reaction = load();
         previous_displacement = u;
         for (const auto& e : m.interface.events) {

@@ -1,9 +1,16 @@
-// Loading to failure (MODEL.md §7, §9): the uniaxial tension protocol's specimen and boundary
-// sets, pulled at the rate of loading.duration until the specimen fails, with RDEF matrix
-// failure on a snapshot every failure.check_every steps, the DDZM law on interface bonds, and
-// contact between disks whose bonds broke. Everything that happens is recorded as events, in a
-// deterministic order; energies are booked for the balance W_ext = U + K + D_damping +
-// D_fracture + D_interface + D_contact.
+// Loading to failure (MODEL.md §7, §8, §9) of one of three cases (case.kind):
+// - tension: the uniaxial tension protocol's specimen and boundary sets, the right edge pulled
+//   along x at the rate of loading.duration to loading.strain; load = the right set's x reaction,
+//   displacement = the pulled edge's;
+// - bending (3-point): two fixed rigid disk rollers under the bottom face at mid-length ± S/2 and
+//   a loading roller on the top face at mid-length, moving down; load = the loading roller's
+//   vertical reaction, displacement = its travel;
+// - indentation: a rigid cylinder pushed down into the top centre of a block whose bottom edge
+//   set is held; load and displacement those of the cylinder.
+// The specimen fails by RDEF on a snapshot every failure.check_every steps, the DDZM law on
+// interface bonds, and contact between disks whose bonds broke (and with the tools). Everything
+// that happens is recorded as events, in a deterministic order; energies are booked for the
+// balance W_ext = U + K + D_damping + D_fracture + D_interface + D_contact.
 #pragma once
 
 #include "settings.hpp"
@@ -25,21 +32,23 @@ struct FailureEvent {
     std::int32_t id;     // disk (matrix failure) or bond (interface events)
     double x, y;         // disk centre, or bond midpoint [m]
     double value;        // σ_h [Pa] (matrix failure) or damage D (interface)
-    double load;         // macro load: the pulling reaction [N]
-    double displacement; // of the pulled edge [m]
+    double load;         // macro load: the pulling reaction, or the loading tool's [N]
+    double displacement; // of the pulled edge, or the loading tool's travel [m]
 };
 const char* event_kind_name(FailureEvent::Kind k);
 
 struct FractureSample {
     std::int64_t step;
     double time, displacement, load; // [s], [m], [N]
-    double kinetic, elastic;         // K; U of beams, interface bonds and contacts [J]
+    double kinetic, elastic;         // K; U of beams, interface bonds, contacts and tools [J]
     double external_work, damping_work, fracture_energy, interface_energy, contact_work; // [J]
 };
 
 struct FractureReport {
-    std::string status;  // "failed" (load fell below the stop fraction), "max_strain", "unstable"
-    std::string message; // why, for unstable runs
+    // "failed" (load fell below the stop fraction), "max_strain" (the loading reached its end:
+    // loading.strain, or case.displacement for the tools), "unstable"
+    std::string status;
+    std::string message;                    // why, for unstable runs
     double peak_load, displacement_at_peak; // [N], [m]
     double first_matrix_failure_load;       // NaN when none
     double first_interface_onset_load, first_interface_break_load;
@@ -62,6 +71,27 @@ struct FractureResult {
     double time_step, width, height;
     Model final_state;
 };
+
+// The case of case.kind; throws std::invalid_argument for an unknown name.
+enum class LoadCase : std::uint8_t { tension, bending, indentation };
+LoadCase load_case(const std::string& kind);
+
+// The model of a tool case (bending, indentation): the specimen's stores, Δt and damping as
+// build_tension_model sets them, and the tools in m.contact.tools, loading tool first:
+// - bending: "loading_roller" at the mid-length x_c above the top face, "support_left" and
+//   "support_right" under the bottom face at x_c ∓ S/2 (S = case.span H, it must fit in the
+//   specimen's length), all of radius case.roller_radius H. One boundary set, "anchor": the
+//   disk the loading roller touches, held in x only. Contact alone cannot remove the rigid
+//   sliding along x of a frictionless beam; the x of the mid-span disk is zero by symmetry and
+//   that disk sits in the compressive zone, away from where the crack starts.
+// - indentation: "indenter" of radius case.indenter_radius H above the top centre; one set,
+//   "base": the bottom edge (boundary.depth), held in x and y.
+// Each tool is placed tangent to the one disk that limits it (no initial overlap, a gap of
+// 1e-9 of that disk's radius), so the response starts at zero displacement. The loading tool
+// moves down by case.displacement H following loading.duration, loading.ramp_fraction and
+// loading.ramp_shape, timed with this Δt as the tension's pulled edge is. Supports and sets are
+// fixed, so the external work is the loading tool's RigidTool::work.
+Model build_tool_model(const RunSettings& s, Specimen specimen);
 
 // Pure in (settings, specimen): same inputs, same bytes.
 FractureResult run_to_failure(const RunSettings& s, Specimen specimen,

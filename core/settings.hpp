@@ -126,6 +126,18 @@ struct FailureSettings {
     double energy_blowup;     // unstable when kinetic energy exceeds this × the external work
 };
 
+// The case a failure run loads (MODEL.md §8): uniaxial tension through the boundary sets of
+// core/uniaxial_tension.hpp, or rigid tools (core/tools.hpp) pushed down into the specimen at the
+// rate of loading.duration (core/fracture.hpp). Lengths are in specimen heights H (of the
+// bounding box), so a case keeps its shape at any number of disks.
+struct CaseSettings {
+    std::string kind;       // "tension", "bending" (3-point) or "indentation"
+    double span;            // bending: distance S between the support rollers [H]
+    double roller_radius;   // bending: radius of the three rollers [H]
+    double indenter_radius; // indentation: radius of the cylinder [H]
+    double displacement;    // tools: travel of the loading tool at the end of the loading [H]
+};
+
 // Calibration of the beam parameters to macro targets (MODEL.md §5): read by `cdem calibrate`,
 // ignored by runs.
 struct CalibrationSettings {
@@ -159,6 +171,7 @@ struct RunSettings {
     InterfaceSettings interface;
     ContactSettings contact;
     FailureSettings failure;
+    CaseSettings test_case; // [case] ("case" is a C++ keyword)
 };
 
 } // namespace cdem

@@ -1,7 +1,7 @@
-// Failure (core/rdef.cpp, core/fracture.cpp; MODEL.md §7, §9): the RDEF selection and bond
+// Failure (core/rdef.cpp, core/fracture.cpp; MODEL.md §7, §8, §9): the RDEF selection and bond
 // breaking, and whole runs to failure of a small single-fibre specimen — energy balance, event
 // order, determinism, and the competition between debonding and matrix failure as the interface
-// strength changes.
+// strength changes; the tool cases: 3-point bending against beam theory and indentation.
 #include "config/load.hpp"
 #include "core/bonding.hpp"
 #include "core/fracture.hpp"
@@ -9,7 +9,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <iostream>
+#include <limits>
 #include <string>
 
 namespace {
@@ -22,6 +25,50 @@ cdem::RunSettings single_fibre(double interface_strength) {
     s.fibres.radius = 11.0;
     s.interface.strength = interface_strength;
     return s;
+}
+
+// A small version of configs/cases/three_point_bending.toml: 400 disks, a beam about 9 disks
+// deep, loaded 4 times faster than the shipped case (40 transit times in one smooth velocity
+// bump). The first failure load is then within 0.3 % of the shipped rate's (seed 1: 17428 against
+// 17385 N); the peak after it is not (26.3 against 17.9 kN): crack growth lags the loading.
+cdem::RunSettings bending() {
+    auto s = cdem::config::load_file(std::string(CDEM_SOURCE_DIR) +
+                                     "/configs/cases/three_point_bending.toml");
+    s.packing.disks = 400;
+    s.loading.duration = 40.0;
+    s.loading.ramp_fraction = 0.5;
+    s.test_case.displacement = 0.02;
+    return s;
+}
+
+// A small version of configs/cases/indentation.toml.
+cdem::RunSettings indentation() {
+    auto s =
+        cdem::config::load_file(std::string(CDEM_SOURCE_DIR) + "/configs/cases/indentation.toml");
+    s.packing.disks = 400;
+    return s;
+}
+
+// The bounding box of the disks' rims.
+struct Box {
+    double xmin, xmax, ymin, ymax;
+};
+Box bounds(const cdem::Particles& p) {
+    const auto b = cdem::specimen_bounds(p);
+    return {b.xmin, b.xmax, b.ymin, b.ymax};
+}
+
+// No disk overlaps a tool in its reference position, and each tool touches one within 1e-8 R.
+void expect_tools_just_touch(const cdem::Model& m) {
+    const auto& p = m.particles;
+    for (const auto& t : m.contact.tools) {
+        double closest = std::numeric_limits<double>::infinity();
+        for (std::size_t k = 0; k < p.size(); ++k)
+            closest = std::min(closest,
+                               std::hypot(p.x[k] - t.x0, p.y[k] - t.y0) - t.radius - p.radius[k]);
+        EXPECT_GT(closest, 0.0) << t.name;
+        EXPECT_LT(closest, 1e-8 * cdem::mean_radius(p)) << t.name;
+    }
 }
 
 TEST(Rdef, FailsOnlyEligibleMatrixDisksAboveTheStrengthInIndexOrder) {
@@ -106,6 +153,149 @@ TEST(Fracture, InterfaceStrengthSwitchesTheFirstMechanism) {
     EXPECT_EQ(strong.report.first_mechanism, "matrix_failure");
     EXPECT_EQ(weak.report.first_mechanism, "interface_onset");
     EXPECT_LT(weak.report.first_interface_onset_load, strong.report.first_interface_onset_load);
+}
+
+// The tool cases' setup (core/fracture.hpp): rollers at mid-length and ± S/2, just touching,
+// the x of the disk under the loading roller held; a cylinder over the top centre and the base
+// held; and the errors.
+TEST(ToolCases, PlaceTheToolsJustTouchingAndHoldOnlyWhatContactCannot) {
+    const auto s = bending();
+    const cdem::Model m = cdem::build_tool_model(s, cdem::build_specimen(s));
+    const Box b = bounds(m.particles);
+    const double height = b.ymax - b.ymin, xc = 0.5 * (b.xmin + b.xmax);
+    ASSERT_EQ(m.contact.tools.size(), 3u);
+    const auto &load = m.contact.tools[0], &left = m.contact.tools[1], &right = m.contact.tools[2];
+    EXPECT_EQ(load.name, "loading_roller");
+    EXPECT_EQ(load.x0, xc);
+    EXPECT_GT(load.y0, b.ymax);
+    EXPECT_DOUBLE_EQ(left.x0, xc - 2.0 * height);
+    EXPECT_DOUBLE_EQ(right.x0, xc + 2.0 * height);
+    EXPECT_LT(left.y0, b.ymin);
+    EXPECT_LT(right.y0, b.ymin);
+    EXPECT_DOUBLE_EQ(load.radius, 0.25 * height);
+    EXPECT_DOUBLE_EQ(cdem::tool_displacement(load.motion, 1e9).y, -0.02 * height);
+    EXPECT_EQ(cdem::tool_displacement(left.motion, 1e9).y, 0.0);
+    expect_tools_just_touch(m);
+    ASSERT_EQ(m.boundaries.size(), 1u);
+    ASSERT_EQ(m.boundaries[0].members.size(), 1u);
+    const auto anchor = static_cast<std::size_t>(m.boundaries[0].members[0]);
+    EXPECT_EQ(m.particles.held[anchor], cdem::dof::x);
+    EXPECT_EQ(std::count(m.particles.held.begin(), m.particles.held.end(), std::uint8_t{0}),
+              static_cast<std::ptrdiff_t>(m.particles.size()) - 1);
+    EXPECT_LT(std::abs(m.particles.x[anchor] - xc), 0.1 * height); // under the loading roller
+
+    const auto t = indentation();
+    const cdem::Model block = cdem::build_tool_model(t, cdem::build_specimen(t));
+    ASSERT_EQ(block.contact.tools.size(), 1u);
+    EXPECT_EQ(block.contact.tools[0].name, "indenter");
+    expect_tools_just_touch(block);
+    ASSERT_EQ(block.boundaries.size(), 1u);
+    for (auto k : block.boundaries[0].members)
+        EXPECT_EQ(block.particles.held[static_cast<std::size_t>(k)], cdem::dof::x | cdem::dof::y);
+
+    auto wide = s;
+    wide.test_case.span = 5.0; // longer than the beam
+    EXPECT_THROW(cdem::build_tool_model(wide, cdem::build_specimen(wide)), std::invalid_argument);
+    auto unknown = s;
+    unknown.test_case.kind = "torsion";
+    EXPECT_THROW(cdem::run_to_failure(unknown, cdem::build_specimen(unknown)),
+                 std::invalid_argument);
+}
+
+// MODEL.md §8's beam theory for the elastic response: deflection F S³/(48 E I), I = e H³/12, so
+// F/u = 4 E e (H/S)³ with E the material's macro modulus and H the beam's bounding box. The
+// discrete beam is softer: shear (Timoshenko: × 1/(1 + 2.9 (H/S)²) = 0.85 at S = 4H, ν = 0.22),
+// the rollers' indentation into the rough faces (the travel is the roller's, not the beam's),
+// and a loose surface layer. Measured slope/beam theory at 400 disks (seeds 1, 2, 3): 0.60, 0.61,
+// 0.68; 0.60–0.76 at 600 disks, 0.67 at 800, 0.68–0.70 at 2000. Hence [0.5, 0.9]. Also: the
+// supports carry the roller's load once the roller has stopped (quasi-static), and the balance
+// W = Σ tool work closes.
+TEST(ToolCases, BendingIsElasticAsBeamTheoryWithinShearAndIndentation) {
+    auto s = bending();
+    s.matrix.strength = 0.0; // never fails
+    s.test_case.displacement = 0.005;
+    const auto specimen = cdem::build_specimen(s);
+    const Box b = bounds(specimen.particles);
+    const double height = b.ymax - b.ymin, span = s.test_case.span * height;
+    const auto r = cdem::run_to_failure(s, specimen);
+    const double beam =
+        4.0 * s.matrix.youngs_modulus * s.specimen.thickness * std::pow(height / span, 3);
+    const auto& c = r.curve.back();
+    EXPECT_EQ(r.report.status, "max_strain");
+    EXPECT_DOUBLE_EQ(c.displacement, 0.005 * height);
+    // slope of the second half of the loading (least squares), where the response is quasi-static
+    double su = 0, sf = 0, suu = 0, suf = 0, n = 0;
+    for (const auto& q : r.curve)
+        if (q.displacement > 0.5 * c.displacement) {
+            su += q.displacement, sf += q.load, suu += q.displacement * q.displacement;
+            suf += q.displacement * q.load, n += 1;
+        }
+    const double slope = (n * suf - su * sf) / (n * suu - su * su);
+    const auto& tools = r.final_state.contact.tools;
+    const double supports = -(tools[1].reaction_y + tools[2].reaction_y);
+    std::cout << "bending: slope " << slope << " N/m, beam theory " << beam << " (ratio "
+              << slope / beam << "); supports " << supports << " N for " << c.load
+              << " N; energy balance error " << r.report.energy_balance_error << "\n";
+    EXPECT_GT(slope / beam, 0.5);
+    EXPECT_LT(slope / beam, 0.9);
+    EXPECT_NEAR(supports / c.load, 1.0, 0.02); // MODEL.md §4's 2 %
+    EXPECT_GT(tools[1].touching, 0u);
+    EXPECT_GT(tools[2].touching, 0u);
+    EXPECT_LT(r.report.energy_balance_error, 1e-3);
+    EXPECT_DOUBLE_EQ(c.external_work, tools[0].work + tools[1].work + tools[2].work);
+    EXPECT_EQ(tools[1].work, 0.0); // fixed supports do no work
+}
+
+// The crack starts where beam theory puts the largest tension: the bottom face at mid-span.
+TEST(ToolCases, BendingFailsFromTheBottomNearMidSpan) {
+    const auto s = bending();
+    const auto specimen = cdem::build_specimen(s);
+    const Box b = bounds(specimen.particles);
+    const double height = b.ymax - b.ymin, xc = 0.5 * (b.xmin + b.xmax);
+    const auto r = cdem::run_to_failure(s, specimen);
+    const auto& q = r.report;
+    ASSERT_FALSE(r.events.empty());
+    const auto& first = r.events.front();
+    // beam theory's load at sigma_xx,max = sigma_t: F = 2 sigma_t e H^2 / (3 S)
+    const double beam = 2.0 * 300e6 * s.specimen.thickness * height / (3.0 * s.test_case.span);
+    std::cout << "bending: " << q.status << ", first matrix failure at "
+              << q.first_matrix_failure_load << " N (beam theory at sigma_t = 300 MPa: " << beam
+              << " N), at x - x_c = " << (first.x - xc) / height
+              << " H, y - y_min = " << (first.y - b.ymin) / height << " H; peak " << q.peak_load
+              << " N; energy balance error " << q.energy_balance_error << ", " << q.steps
+              << " steps\n";
+    EXPECT_EQ(q.status, "failed");
+    EXPECT_EQ(first.kind, cdem::FailureEvent::Kind::matrix_failure);
+    EXPECT_LT(std::abs(first.x - xc), height);
+    EXPECT_LT(first.y - b.ymin, 0.25 * height);
+    EXPECT_LT(q.energy_balance_error, 0.05);
+    // RDEF's strength was calibrated on the most stressed disk of 10^4 under uniform tension; in
+    // bending few disks see the largest stress, so the first one fails at a higher beam stress
+    // (3.7 times beam theory's load here, 1.7 at 2000 disks, 1.5 at 10^4)
+    EXPECT_GT(q.first_matrix_failure_load, beam);
+    EXPECT_EQ(first.load, q.first_matrix_failure_load);
+    EXPECT_GT(first.displacement, 0.0);
+    // the crack grows upwards: some disk failed above mid-height
+    EXPECT_TRUE(std::any_of(r.events.begin(), r.events.end(),
+                            [&](const auto& e) { return e.y - b.ymin > 0.5 * height; }));
+}
+
+TEST(ToolCases, IndentationReportsAPositiveReactionAndClosesItsBalance) {
+    const auto s = indentation();
+    const auto r = cdem::run_to_failure(s, cdem::build_specimen(s));
+    const auto& q = r.report;
+    const auto& c = r.curve.back();
+    const auto& base = r.final_state.boundaries[0];
+    std::cout << "indentation: " << q.status << ", peak " << q.peak_load << " N, final " << c.load
+              << " N (base " << base.reaction_y << " N), failed disks " << q.failed_disks
+              << ", energy balance error " << q.energy_balance_error << "\n";
+    EXPECT_GT(q.peak_load, 0.0);
+    EXPECT_GT(c.load, 0.0);
+    EXPECT_GT(c.external_work, 0.0);
+    EXPECT_NEAR(base.reaction_y / c.load, 1.0, 0.02); // the base carries it, quasi-statically
+    EXPECT_LT(q.energy_balance_error, 0.05);
+    for (std::size_t k = 1; k < r.curve.size(); ++k)
+        EXPECT_GE(r.curve[k].displacement, r.curve[k - 1].displacement);
 }
 
 } // namespace
