@@ -86,10 +86,6 @@ ElasticResponse elastic_response(const TensionResult& r) {
 
 namespace {
 
-struct Evaluation {
-    std::vector<ElasticResponse> response; // per packing
-};
-
 class Calibrator {
   public:
     Calibrator(const RunSettings& s, const CalibrationProgress& progress)
