@@ -6,6 +6,7 @@
 #include "config/material_file.hpp"
 #include "core/calibration.hpp"
 #include "core/fracture.hpp"
+#include "core/tools.hpp"
 #include "core/uniaxial_tension.hpp"
 #include "core/verification.hpp"
 #include "io/calibration_file.hpp"
@@ -88,11 +89,24 @@ void write_picture(const std::string& png, const cdem::FractureResult& r,
     for (std::size_t k = 0; k < p.size(); ++k)
         field[k] = cdem::positive_part(cdem::hydrostatic(r.stresses.xx[k], r.stresses.yy[k]));
     const auto b = cdem::specimen_bounds(p);
-    auto picture =
-        cdem::io::crack_picture_of(p, r.final_state.bonds, field, {b.xmin, b.ymin, b.xmax, b.ymax});
+    // The drawn box takes in the disk tools (rollers, indenter), at their final position.
+    cdem::Box box{b.xmin, b.ymin, b.xmax, b.ymax};
+    std::vector<cdem::Circle> tools;
+    for (const cdem::RigidTool& t : r.final_state.contact.tools)
+        if (t.shape == cdem::ToolShape::disk) {
+            tools.push_back({t.x, t.y, t.radius});
+            box = {std::min(box.xmin, t.x - t.radius), std::min(box.ymin, t.y - t.radius),
+                   std::max(box.xmax, t.x + t.radius), std::max(box.ymax, t.y + t.radius)};
+        }
+    auto picture = cdem::io::crack_picture_of(p, r.final_state.bonds, field, box);
     picture.failed = r.failed;
     picture.fibres = fibres;
     picture.holes = holes;
+    picture.tools = tools;
+    if (!r.cracks.cracks.empty()) {
+        picture.path_x = r.cracks.cracks.front().path_x;
+        picture.path_y = r.cracks.cracks.front().path_y;
+    }
     cdem::io::write_crack_picture(png, picture);
 }
 
@@ -147,6 +161,18 @@ int failure_command(const cdem::RunSettings& settings, cdem::Specimen specimen,
                   << ", \"interface_energy\": " << json_number(q.interface_energy)
                   << ", \"debonded_fraction_at_peak\": " << json_number(q.debonded_fraction_at_peak)
                   << ", \"energy_balance_error\": " << json_number(q.energy_balance_error)
+                  << ", \"cracks\": " << q.cracks
+                  << ", \"main_crack_disks\": " << q.main_crack_disks
+                  << ", \"main_crack_bonds\": " << q.main_crack_bonds
+                  << ", \"main_crack_length\": " << json_load(q.main_crack_length)
+                  << ", \"main_crack_tortuosity\": " << json_load(q.main_crack_tortuosity)
+                  << ", \"main_crack_angle\": " << json_load(q.main_crack_angle)
+                  << ", \"initiation_x\": " << json_load(q.initiation_x)
+                  << ", \"initiation_y\": " << json_load(q.initiation_y)
+                  << ", \"initiation_load\": " << json_load(q.initiation_load)
+                  << ", \"initiation_on\": \"" << q.initiation_on << "\""
+                  << ", \"initiation_angle\": " << json_load(q.initiation_angle)
+                  << ", \"initiation_distance\": " << json_load(q.initiation_distance)
                   << ", \"events\": " << r.events.size() << "}\n";
         return 0;
     }
@@ -168,6 +194,17 @@ int failure_command(const cdem::RunSettings& settings, cdem::Specimen specimen,
                 "%.3g %%\n",
                 q.fracture_energy, q.interface_energy, q.main_dissipation.c_str(),
                 100.0 * q.energy_balance_error);
+    std::printf("  cracks %lld; main crack: %lld failed disks, %lld broken bonds, length %.4g m, "
+                "tortuosity %.3g, %.1f deg to the load axis\n",
+                static_cast<long long>(q.cracks), static_cast<long long>(q.main_crack_disks),
+                static_cast<long long>(q.main_crack_bonds), q.main_crack_length,
+                q.main_crack_tortuosity, q.main_crack_angle);
+    std::printf("  initiation at (%.4g, %.4g) m under %.6g N", q.initiation_x, q.initiation_y,
+                q.initiation_load);
+    if (q.initiation_on != "none")
+        std::printf(", on the %s at %.1f deg from the load axis, %.3g m from its edge",
+                    q.initiation_on.c_str(), q.initiation_angle, q.initiation_distance);
+    std::printf("\n");
     std::printf("  written: %s (+ .xdmf)%s%s\n", output.c_str(), png.empty() ? "" : ", ",
                 png.c_str());
     return 0;
@@ -431,7 +468,7 @@ int validate_command(const std::vector<std::string>& names, bool json, bool full
                 std::string("configs/calibration/") + material + ".toml",
                 {std::string("matrix.file=configs/materials/") + material + ".toml"}));
     // The failure checks run on the shipped cases (from the repository root).
-    for (const char* name : {"single_fibre", "plate_with_hole"}) {
+    for (const char* name : {"single_fibre", "plate_with_hole", "three_point_bending"}) {
         const std::string file = std::string("configs/cases/") + name + ".toml";
         if (std::filesystem::exists(file))
             options.cases.emplace(name, load_settings(file, {}));

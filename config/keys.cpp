@@ -378,6 +378,11 @@ std::vector<Key> declare_keys(RunSettings& s) {
         number("failure.stop_load_drop", &s.failure.stop_load_drop, 0.3, "1",
                "the run stops once the load falls below this fraction of its peak",
                between(0.0, 1.0)),
+        number("failure.crack_link", &s.failure.crack_link, 3.0, "mean diameters",
+               "failed disks whose centres are at most this far apart belong to one crack "
+               "(core/crack.hpp), besides those the broken bonds join: a crack that skips a disk "
+               "or two stays one crack; 0 = the bonds alone",
+               between(0.0, 1e3)),
         number("failure.energy_blowup", &s.failure.energy_blowup, 10.0, "1",
                "the run is unstable (status, not a crash) when the kinetic energy exceeds this "
                "times the external work",

@@ -18,6 +18,7 @@ add_library(cdem_core
   verification.cpp
   voronoi.cpp
   contact.cpp
+  crack.cpp
   tools.cpp)
 target_include_directories(cdem_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cdem_core PUBLIC cdem_flags Boost::headers Eigen3::Eigen OpenMP::OpenMP_CXX)

@@ -3,6 +3,7 @@
 #include "bonding.hpp"
 #include "contact.hpp"
 #include "interface.hpp"
+#include "mesoscale.hpp"
 #include "rdef.hpp"
 #include "step.hpp"
 #include "tools.hpp"
@@ -100,6 +101,71 @@ Placement touching_tool(const Particles& p, double x, double r, bool below, cons
     return best;
 }
 
+// MODEL.md §6: the particle stress sums over bonds and contacts. Contacts between disks whose
+// bonds broke close crack faces and carry compression, which RDEF must see (a disk pressed by a
+// closed crack is not in tension). Each touching pair adds sym(l ⊗ f)/(2 V) to both disks, l =
+// x_j − x_i and f the force on i from j, as a bond does. Forces from the rigid tools are not
+// included: they act on the few disks under the rollers or the indenter, in compression.
+void add_contact_stresses(ParticleStresses& s, const Particles& p, const Contacts& c) {
+    for (std::size_t k = 0; k < c.i.size(); ++k) {
+        if (c.fx[k] == 0.0 && c.fy[k] == 0.0)
+            continue;
+        const auto i = static_cast<std::size_t>(c.i[k]), j = static_cast<std::size_t>(c.j[k]);
+        const double lx = p.x[j] - p.x[i], ly = p.y[j] - p.y[i];
+        const double xx = lx * c.fx[k], yy = ly * c.fy[k], xy = 0.5 * (lx * c.fy[k] + ly * c.fx[k]);
+        for (const std::size_t d : {i, j}) {
+            const double w = 0.5 / s.volume[d];
+            s.xx[d] += w * xx;
+            s.xy[d] += w * xy;
+            s.yy[d] += w * yy;
+        }
+    }
+}
+
+// The crack pattern of the run and the main crack's scalars in the report. The load axis is
+// the axis of the tensile stress that opens the cracks: x in tension and in bending (the beam's
+// fibre stress), y under the indenter. Initiation sites are placed on the fibres, or else on
+// the holes.
+void describe_cracks(FractureResult& out, const RunSettings& s, const Model& m, LoadCase kind,
+                     const std::vector<Circle>& holes, const std::vector<Circle>& fibres) {
+    CrackInput& in = out.failure_steps;
+    in.load_axis_x = kind == LoadCase::indentation ? 0.0 : 1.0;
+    in.load_axis_y = kind == LoadCase::indentation ? 1.0 : 0.0;
+    in.inclusions = fibres.empty() ? holes : fibres;
+    in.link_distance = s.failure.crack_link * 2.0 * mean_radius(m.particles);
+    out.cracks = crack_pattern(m.particles, m.bonds, in);
+    FractureReport& r = out.report;
+    r.cracks = static_cast<std::int64_t>(out.cracks.cracks.size());
+    r.main_crack_disks = r.main_crack_bonds = 0;
+    r.main_crack_length = r.main_crack_tortuosity = r.main_crack_angle = not_yet;
+    r.initiation_x = r.initiation_y = r.initiation_load = r.initiation_angle =
+        r.initiation_distance = not_yet;
+    r.initiation_step = -1;
+    r.initiation_on = "none";
+    if (out.cracks.cracks.empty())
+        return;
+    const Crack& c = out.cracks.cracks.front();
+    r.main_crack_disks = static_cast<std::int64_t>(c.disks.size());
+    r.main_crack_bonds = static_cast<std::int64_t>(c.bonds.size());
+    r.main_crack_length = c.length;
+    r.main_crack_tortuosity = c.tortuosity;
+    r.main_crack_angle = c.mean_angle;
+    r.initiation_x = c.initiation_x;
+    r.initiation_y = c.initiation_y;
+    r.initiation_step = c.initiation_step;
+    // the macro load when it happened: the first event of that step
+    for (const FailureEvent& e : out.events)
+        if (e.step == c.initiation_step) {
+            r.initiation_load = e.load;
+            break;
+        }
+    if (c.initiation_inclusion >= 0) {
+        r.initiation_on = fibres.empty() ? "hole" : "fibre";
+        r.initiation_angle = c.initiation_angle;
+        r.initiation_distance = c.initiation_distance;
+    }
+}
+
 } // namespace
 
 LoadCase load_case(const std::string& kind) {
@@ -165,10 +231,12 @@ Model build_tool_model(const RunSettings& s, Specimen specimen) {
 
 FractureResult run_to_failure(const RunSettings& s, Specimen specimen, const Progress& progress) {
     FractureResult out;
+    const LoadCase kind = load_case(s.test_case.kind);
+    const std::vector<Circle> holes = specimen.holes, fibres = specimen.fibres.fibres;
     double hole_area = 0.0;
     for (const Circle& h : specimen.holes)
         hole_area += std::numbers::pi * h.radius * h.radius;
-    const bool tool_case = load_case(s.test_case.kind) != LoadCase::tension;
+    const bool tool_case = kind != LoadCase::tension;
     Model m = tool_case ? build_tool_model(s, std::move(specimen))
                         : build_tension_model(s, std::move(specimen));
     Particles& p = m.particles;
@@ -200,6 +268,9 @@ FractureResult run_to_failure(const RunSettings& s, Specimen specimen, const Pro
                                       : m.boundaries[right].motion.duration;
     const auto total = static_cast<std::int64_t>(std::ceil(duration / m.dt));
     out.failed.assign(p.size(), 0);
+    CrackInput& when = out.failure_steps;
+    when.disk_failed_at.assign(p.size(), -1);
+    when.bond_broken_at.assign(m.bonds.size(), -1);
     std::vector<std::uint8_t> eligible(p.size());
     for (std::size_t k = 0; k < p.size(); ++k)
         eligible[k] = p.phase[k] == Phase::matrix && p.held[k] == 0;
@@ -224,6 +295,44 @@ FractureResult run_to_failure(const RunSettings& s, Specimen specimen, const Pro
         return tool_case ? -tool_displacement(m.contact.tools[0].motion, m.time).y
                          : pulled_displacement(m);
     };
+    // What the supports carry (FractureSample::support_load).
+    auto support_load = [&] {
+        switch (kind) {
+        case LoadCase::tension:
+            return -m.boundaries[left].reaction_x;
+        case LoadCase::bending:
+            return -(m.contact.tools[1].reaction_y + m.contact.tools[2].reaction_y);
+        case LoadCase::indentation:
+            return m.boundaries[0].reaction_y;
+        }
+        return 0.0;
+    };
+    // Raw states for the snapshots; their stresses are computed once, at the end.
+    struct Capture {
+        const char* name;
+        std::int64_t step;
+        double time, load, displacement;
+        Particles particles;
+        std::vector<BondState> bond_state;
+        std::vector<double> bond_damage;
+        std::vector<std::uint8_t> failed;
+        Contacts contacts; // i, j and the forces of the pairs touching then
+    };
+    std::vector<Capture> captures;
+    auto capture = [&](const char* name) {
+        Capture c{name,        m.step,        m.time,         load(),     displacement(),
+                  m.particles, m.bonds.state, m.bonds.damage, out.failed, {}};
+        const Contacts& list = m.contact.list;
+        for (std::size_t k = 0; k < list.i.size(); ++k)
+            if (list.fx[k] != 0.0 || list.fy[k] != 0.0) {
+                c.contacts.i.push_back(list.i[k]);
+                c.contacts.j.push_back(list.j[k]);
+                c.contacts.fx.push_back(list.fx[k]);
+                c.contacts.fy.push_back(list.fy[k]);
+            }
+        return c;
+    };
+    Capture before_initiation = capture("before_initiation");
     auto sample = [&] {
         double elastic = beam_strain_energy(m.bonds, p) + m.contact.list.elastic_energy;
         double contact_work = m.contact.list.friction_work + m.contact.list.damping_work;
@@ -231,9 +340,11 @@ FractureResult run_to_failure(const RunSettings& s, Specimen specimen, const Pro
             elastic += t.elastic_energy;
             contact_work += t.friction_work + t.damping_work;
         }
-        out.curve.push_back({m.step, m.time, displacement(), load(), free_kinetic_energy(p),
-                             elastic, external_work, m.damping_work, fracture_energy,
-                             interface_dissipated_energy(m.bonds), contact_work});
+        out.curve.push_back({m.step, m.time, displacement(), load(), support_load(),
+                             free_kinetic_energy(p), elastic, external_work, m.damping_work,
+                             fracture_energy, interface_dissipated_energy(m.bonds), contact_work});
+        if (out.events.empty())
+            before_initiation = capture("before_initiation");
     };
     auto event = [&](FailureEvent::Kind kind, std::int32_t id, double x, double y, double value) {
         out.events.push_back({kind, m.step, m.time, id, x, y, value, load(), displacement()});
@@ -267,30 +378,45 @@ FractureResult run_to_failure(const RunSettings& s, Specimen specimen, const Pro
         }
         previous_reaction = load();
         previous_displacement = u;
+        if (out.events.empty() && !m.interface.events.empty()) {
+            captures.push_back(std::move(before_initiation));
+            captures.push_back(capture("initiation"));
+        }
         for (const auto& e : m.interface.events) {
             const auto k = static_cast<std::size_t>(e.bond);
             const auto i = static_cast<std::size_t>(m.bonds.i[k]),
                        j = static_cast<std::size_t>(m.bonds.j[k]);
             const bool broke = e.kind == InterfaceEvent::Kind::broken;
             broken_interface += broke;
+            if (broke)
+                when.bond_broken_at[k] = m.step;
             event(broke ? FailureEvent::Kind::interface_break : FailureEvent::Kind::interface_onset,
                   e.bond, 0.5 * (p.x[i] + p.x[j]), 0.5 * (p.y[i] + p.y[j]), e.damage);
         }
         m.interface.events.clear();
         if (m.step % s.failure.check_every == 0 && s.matrix.strength > 0.0) {
             // RDEF on one snapshot (MODEL.md §7), disks in index order.
-            const ParticleStresses stresses = particle_stresses(
+            ParticleStresses stresses = particle_stresses(
                 p, m.bonds, s.specimen.thickness, particle_areas(p, convention, region, hole_area));
+            add_contact_stresses(stresses, p, m.contact.list);
             const auto failures = rdef_failures(p, stresses, s.matrix.strength, eligible);
             if (!failures.empty()) {
+                const bool first = out.events.empty();
                 for (const auto& f : failures) {
                     const auto k = static_cast<std::size_t>(f.disk);
                     out.failed[k] = 1;
+                    when.disk_failed_at[k] = m.step;
                     eligible[k] = 0;
                     event(FailureEvent::Kind::matrix_failure, f.disk, p.x[k], p.y[k], f.sigma_h);
                 }
+                if (first) {
+                    // σ_h as RDEF saw it: before the failed disks lose their bonds
+                    captures.push_back(std::move(before_initiation));
+                    captures.push_back(capture("initiation"));
+                }
                 for (const auto& b : break_bonds_of(m.bonds, p, out.failed)) {
                     fracture_energy += b.energy;
+                    when.bond_broken_at[static_cast<std::size_t>(b.bond)] = m.step;
                     broken_interface +=
                         m.bonds.family[static_cast<std::size_t>(b.bond)] == BondFamily::interface;
                 }
@@ -361,8 +487,35 @@ FractureResult run_to_failure(const RunSettings& s, Specimen specimen, const Pro
             : 0.0;
     r.steps = m.step;
     r.contact_builds = m.contact.list.builds;
-    out.stresses = particle_stresses(p, m.bonds, s.specimen.thickness,
-                                     particle_areas(p, convention, region, hole_area));
+    describe_cracks(out, s, m, kind, holes, fibres);
+    captures.push_back(capture("final"));
+    // The snapshots' stresses: the bonds' rest state is constant, their state and damage are
+    // the snapshot's.
+    Bonds bonds = m.bonds;
+    const double cell = s.stress.grid_cell * 2.0 * mean_radius(p);
+    for (Capture& c : captures) {
+        bonds.state = c.bond_state;
+        bonds.damage = c.bond_damage;
+        FractureSnapshot snap{c.name,
+                              c.step,
+                              c.time,
+                              c.load,
+                              c.displacement,
+                              std::move(c.particles),
+                              std::move(c.bond_state),
+                              std::move(c.bond_damage),
+                              std::move(c.failed),
+                              {},
+                              {}};
+        snap.stresses =
+            particle_stresses(snap.particles, bonds, s.specimen.thickness,
+                              particle_areas(snap.particles, convention, region, hole_area));
+        add_contact_stresses(snap.stresses, snap.particles, c.contacts);
+        snap.grid = grid_stress(snap.particles, bonds, s.specimen.thickness, box.xmin, box.ymin,
+                                out.width, out.height, cell);
+        out.snapshots.push_back(std::move(snap));
+    }
+    out.stresses = out.snapshots.back().stresses;
     out.final_state = std::move(m);
     return out;
 }

@@ -13,6 +13,8 @@
 // balance W_ext = U + K + D_damping + D_fracture + D_interface + D_contact.
 #pragma once
 
+#include "crack.hpp"
+#include "mesoscale.hpp"
 #include "settings.hpp"
 #include "specimen.hpp"
 #include "stress.hpp"
@@ -40,7 +42,11 @@ const char* event_kind_name(FailureEvent::Kind k);
 struct FractureSample {
     std::int64_t step;
     double time, displacement, load; // [s], [m], [N]
-    double kinetic, elastic;         // K; U of beams, interface bonds, contacts and tools [J]
+    // What the supports carry, with the load's sign: the fixed edge's pull (tension), the two
+    // rollers' upward push (bending), the held base's (indentation). Quasi-static loading keeps
+    // it equal to the load; the gap is the specimen's inertia.
+    double support_load;     // [N]
+    double kinetic, elastic; // K; U of beams, interface bonds, contacts and tools [J]
     double external_work, damping_work, fracture_energy, interface_energy, contact_work; // [J]
 };
 
@@ -59,14 +65,42 @@ struct FractureReport {
     double debonded_fraction_at_peak;         // broken / all interface bonds at the peak
     double energy_balance_error;              // |W − (U + K + D)| / W at the end
     std::int64_t steps, contact_builds;
+    // The crack geometry (core/crack.hpp) of the main crack, cracks[0] of the pattern: the
+    // largest connected group of failed disks and broken bonds. NaN (and 0 counts) if nothing
+    // broke. The initiation site is the main crack's earliest failure, placed on the nearest
+    // fibre, or hole (initiation_angle from the load axis, folded to [0°, 90°]).
+    std::int64_t cracks, main_crack_disks, main_crack_bonds;
+    double main_crack_length, main_crack_tortuosity, main_crack_angle; // [m], [-], [°]
+    double initiation_x, initiation_y, initiation_load;                // [m], [m], [N]
+    std::int64_t initiation_step;
+    std::string initiation_on;                    // "fibre", "hole" or "none"
+    double initiation_angle, initiation_distance; // [°], [m] from that inclusion's edge
+};
+
+// A state of the specimen worth looking at (the pictures, MODEL.md §9): the last
+// recorded sample before the first failure event, the step of that event (with σ_h as RDEF saw
+// it, before the failed disks lose their bonds), and the end of the run.
+struct FractureSnapshot {
+    std::string name; // "before_initiation", "initiation", "final"
+    std::int64_t step;
+    double time, load, displacement;
+    Particles particles;
+    std::vector<BondState> bond_state;
+    std::vector<double> bond_damage;
+    std::vector<std::uint8_t> failed; // per disk, at that step
+    ParticleStresses stresses;
+    GridStress grid; // Love–Weber stress on cells of stress.grid_cell over the initial box
 };
 
 struct FractureResult {
     std::vector<FractureSample> curve;
     std::vector<FailureEvent> events;
     FractureReport report;
-    ParticleStresses stresses;        // of the final frame
-    std::vector<std::uint8_t> failed; // per disk
+    std::vector<FractureSnapshot> snapshots; // in time order, "final" last
+    ParticleStresses stresses;               // of the final frame
+    std::vector<std::uint8_t> failed;        // per disk
+    CrackInput failure_steps; // per disk and bond, when it failed or broke (−1: never)
+    CrackPattern cracks;      // the final crack pattern, largest crack first
     LoadingSchedule schedule;
     double time_step, width, height;
     Model final_state;

@@ -124,6 +124,7 @@ struct FailureSettings {
     std::int64_t check_every; // n_check: steps between two RDEF snapshots
     double stop_load_drop;    // stop once the load is below this fraction of the peak
     double energy_blowup;     // unstable when kinetic energy exceeds this × the external work
+    double crack_link;        // failed disks this close are one crack [mean diameters]
 };
 
 // The case a failure run loads (MODEL.md §8): uniaxial tension through the boundary sets of

@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <limits>
 #include <numbers>
+#include <numeric>
 
 namespace cdem {
 
@@ -132,6 +133,11 @@ std::vector<VerificationResult> verify_packing(const RunSettings& defaults) {
 }
 
 namespace {
+std::string mean_and_std(const Statistic& s) {
+    char text[64];
+    std::snprintf(text, sizeof text, "%.3g +- %.3g", s.mean, s.std);
+    return text;
+}
 std::string with_scatter(const std::string& quantity, const Statistic& s, std::size_t n) {
     char text[96];
     std::snprintf(text, sizeof text, " (mean of %zu; std %.3g)", n, s.std);
@@ -384,36 +390,69 @@ std::vector<VerificationResult> verify_energy_balance(const RunSettings& single_
 
 std::vector<VerificationResult> verify_plate_hole_crack(const RunSettings& plate,
                                                         std::int64_t seeds) {
-    // Initiation at the hole edge within ±20° of θ = ±90° from the load axis (MODEL.md §8).
-    std::vector<double> hits(static_cast<std::size_t>(seeds)), angles(hits.size());
+    // MODEL.md §8: Kirsch puts σ_h's peak at the hole edge at θ = ±90° from the load axis.
+    const auto n = static_cast<std::size_t>(seeds);
+    std::vector<double> at_edge(n), across(n), angles(n), distances(n), crack_angles(n);
 #pragma omp parallel for schedule(dynamic)
     for (std::int64_t k = 0; k < seeds; ++k) {
         RunSettings s = plate;
         s.packing.seed = plate.packing.seed + k;
-        const Specimen specimen = build_specimen(s);
-        const Circle hole = specimen.holes.front();
-        const FractureResult r = run_to_failure(s, specimen);
-        double angle = std::numeric_limits<double>::quiet_NaN();
-        for (const auto& e : r.events)
-            if (e.kind == FailureEvent::Kind::matrix_failure) {
-                angle = std::abs(std::atan2(e.y - hole.y, e.x - hole.x)) * 180.0 / std::numbers::pi;
-                break;
-            }
-        angles[static_cast<std::size_t>(k)] = angle;
-        hits[static_cast<std::size_t>(k)] = std::abs(angle - 90.0) <= 20.0 ? 1.0 : 0.0;
+        const FractureResult r = run_to_failure(s, build_specimen(s));
+        const FractureReport& q = r.report;
+        const double diameter = 2.0 * mean_radius(r.final_state.particles);
+        const auto i = static_cast<std::size_t>(k);
+        angles[i] = q.initiation_angle;
+        distances[i] = q.initiation_distance / diameter;
+        crack_angles[i] = q.main_crack_angle;
+        at_edge[i] = q.initiation_on == "hole" && distances[i] <= 2.0 &&
+                     std::abs(q.initiation_angle - 90.0) <= 20.0;
+        across[i] = std::abs(q.main_crack_angle - 90.0) <= 20.0;
     }
-    double count = 0.0;
-    for (double h : hits)
-        count += h;
-    const Statistic a = statistic(angles);
     const double needed = std::ceil(0.9 * static_cast<double>(seeds));
-    VerificationResult r =
-        judged("plate_hole_crack.initiation",
-               with_scatter("seeds initiating within 20 deg of 90 deg at the hole [-]", a,
-                            static_cast<std::size_t>(seeds)),
-               count, needed, 0.0);
-    r.pass = count >= needed;
-    return {r};
+    auto count = [](const std::vector<double>& v) {
+        return std::accumulate(v.begin(), v.end(), 0.0);
+    };
+    VerificationResult initiation = judged(
+        "plate_hole_crack.initiation",
+        with_scatter("seeds whose main crack starts within 2 diameters of the hole edge and 20 "
+                     "deg of 90 deg (its angle; distance from the edge " +
+                         mean_and_std(statistic(distances)) + " diameters) [-]",
+                     statistic(angles), n),
+        count(at_edge), needed, 0.0);
+    initiation.pass = count(at_edge) >= needed;
+    VerificationResult path =
+        judged("plate_hole_crack.path",
+               with_scatter("seeds whose main crack runs within 20 deg of 90 deg to the load "
+                            "(its mean angle) [-]",
+                            statistic(crack_angles), n),
+               count(across), needed, 0.0);
+    path.pass = count(across) >= needed;
+    return {initiation, path};
+}
+
+std::vector<VerificationResult> verify_bending_crack(const RunSettings& bending) {
+    const FractureResult r = run_to_failure(bending, build_specimen(bending));
+    const FractureReport& q = r.report;
+    const Particles& p = r.final_state.particles;
+    const Bounds box = specimen_bounds(p);
+    const double height = box.ymax - box.ymin, mid = 0.5 * (box.xmin + box.xmax);
+    const double diameter = 2.0 * mean_radius(p);
+    double top = -std::numeric_limits<double>::infinity();
+    if (!r.cracks.cracks.empty())
+        for (const std::int32_t d : r.cracks.cracks.front().disks)
+            top = std::max(top, p.y[static_cast<std::size_t>(d)]);
+    const double rise = (top - box.ymin) / height;
+    VerificationResult bottom =
+        judged("bending_crack.bottom_face", "main crack's first failure above the bottom face [D]",
+               (q.initiation_y - box.ymin) / diameter, 0.0, 2.0);
+    VerificationResult span = judged("bending_crack.mid_span", "its distance from mid-span [H]",
+                                     std::abs(q.initiation_x - mid) / height, 0.0, 1.0);
+    VerificationResult upward = judged(
+        "bending_crack.upward", "height the main crack reaches [H] (at least 0.5)", rise, 1.0, 0.5);
+    VerificationResult angle =
+        judged("bending_crack.angle", "its mean angle to the beam axis [deg] (at least 45: upward)",
+               q.main_crack_angle, 90.0, 0.5);
+    return {bottom, span, upward, angle};
 }
 
 std::vector<VerificationResult> verify_fibre_competition(const RunSettings& single_fibre) {
@@ -482,8 +521,9 @@ std::vector<VerificationCase> verification_cases(const RunSettings& defaults,
              return verify_energy_balance(small_case(options.cases.at("single_fibre"), options));
          }},
         {"plate_hole_crack",
-         "plate with a hole loaded to failure: the first matrix failure within 20 deg of 90 deg "
-         "from the load, in 9 of 10 seeds (CI: 3 seeds of 2500 disks; --full: 10 of 10^4)",
+         "plate with a hole loaded to failure: the main crack starts at the hole edge within 20 "
+         "deg of 90 deg from the load and runs across it, in 9 of 10 seeds (CI: 3 seeds of 2500 "
+         "disks; --full: 10 of 10^4)",
          [options] {
              if (!options.cases.count("plate_with_hole"))
                  return std::vector<VerificationResult>{};
@@ -491,6 +531,20 @@ std::vector<VerificationCase> verification_cases(const RunSettings& defaults,
              if (!options.full)
                  s.packing.disks = 2500;
              return verify_plate_hole_crack(s, options.full ? 10 : 3);
+         }},
+        {"bending_crack",
+         "3-point bending to failure: the main crack starts at the bottom face within one beam "
+         "height of mid-span and grows upward (CI: 600 disks at 80 transit times; --full: 10^4 "
+         "at the case's rate)",
+         [options] {
+             if (!options.cases.count("three_point_bending"))
+                 return std::vector<VerificationResult>{};
+             RunSettings s = options.cases.at("three_point_bending");
+             if (!options.full) {
+                 s.packing.disks = 600;
+                 s.loading.duration = std::min(s.loading.duration, 80.0);
+             }
+             return verify_bending_crack(s);
          }},
         {"fibre_competition",
          "single fibre with a strong (450 MPa) and a weak (150 MPa) interface: matrix failure, "

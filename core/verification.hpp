@@ -90,10 +90,15 @@ struct VerificationOptions {
 VerificationResult verify_ddzm_bond(const std::string& softening);
 // A run to failure closes W_ext = U + K + D within 5 %.
 std::vector<VerificationResult> verify_energy_balance(const RunSettings& single_fibre);
-// Seeds plate.packing.seed + k, k < seeds: the first matrix failure within 20° of θ = ±90°
-// from the load axis at the hole in at least 90 % of them.
+// Seeds plate.packing.seed + k, k < seeds: the main crack initiates at the hole edge (within
+// 2 mean diameters of it) within 20° of θ = ±90° from the load axis, and runs across the load
+// (mean angle within 20° of 90°), in at least 90 % of them.
 std::vector<VerificationResult> verify_plate_hole_crack(const RunSettings& plate,
                                                         std::int64_t seeds);
+// 3-point bending (MODEL.md §8): the main crack starts at the bottom face (its first failed
+// disk within 2 mean diameters of it) within one beam height H of mid-span, and grows upward
+// (it reaches half the height, at a mean angle of at least 45° to the beam axis).
+std::vector<VerificationResult> verify_bending_crack(const RunSettings& bending);
 // Strong interface: matrix failure first; weak: debonding first.
 std::vector<VerificationResult> verify_fibre_competition(const RunSettings& single_fibre);
 std::vector<VerificationCase> verification_cases(const RunSettings& defaults,

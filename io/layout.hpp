@@ -102,5 +102,44 @@ inline constexpr const char* calibration_result = "/result";     // attributes
 inline constexpr const char* events = "/events";
 inline constexpr const char* failed = "failed";      // [particle]: 1 if RDEF failed the disk
 inline constexpr const char* bond_damage = "damage"; // [bond]: D of the DDZM law
+// The frames of a failure run (core/fracture.hpp FractureSnapshot): frame 0 is the reference
+// configuration, then "before_initiation" and "initiation" when something failed, and "final".
+// The particle frames are H5MD elements (position ... and the per-frame stress_hydrostatic,
+// stress_hydrostatic_positive, failed [frame, particle]); this group names them and holds what
+// changes per frame for bonds and cells.
+inline constexpr const char* frames = "/frames";
+inline constexpr const char* frame_names = "names";               // attribute: [frame] strings
+inline constexpr const char* frame_step = "step";                 // [frame]
+inline constexpr const char* frame_time = "time";                 // [frame] [s]
+inline constexpr const char* frame_load = "load";                 // [frame] [N]
+inline constexpr const char* frame_displacement = "displacement"; // [frame] [m]
+inline constexpr const char* frame_bond_state = "bond_state";     // [frame, bond]: 0 intact
+inline constexpr const char* frame_bond_damage = "bond_damage";   // [frame, bond]
+// The cracks of a failure run (core/crack.hpp): a row per crack, largest first (row 0 is the
+// main crack), the main crack's polyline, and per disk and bond the crack id (−1: none) and
+// the step it failed or broke at (−1: never); the inclusions (fibres, or holes) initiation
+// sites were placed on [n, 3] (x, y, radius) and the load axis [2] the angles refer to.
+inline constexpr const char* cracks = "/cracks";
+inline constexpr const char* crack_disks = "disks";           // [crack]: failed disks
+inline constexpr const char* crack_bonds = "bonds";           // [crack]: broken bonds
+inline constexpr const char* crack_length = "length";         // [crack] [m]: polyline length
+inline constexpr const char* crack_end_to_end = "end_to_end"; // [crack] [m]
+inline constexpr const char* crack_tortuosity = "tortuosity"; // [crack]: length / end_to_end
+inline constexpr const char* crack_mean_angle = "mean_angle"; // [crack] [°] to the load axis
+inline constexpr const char* crack_initiation_step = "initiation_step";           // [crack]
+inline constexpr const char* crack_initiation_x = "initiation_x";                 // [crack] [m]
+inline constexpr const char* crack_initiation_y = "initiation_y";                 // [crack] [m]
+inline constexpr const char* crack_initiation_inclusion = "initiation_inclusion"; // [crack]
+inline constexpr const char* crack_initiation_angle = "initiation_angle";         // [crack] [°]
+inline constexpr const char* crack_initiation_distance = "initiation_distance";   // [crack] [m]
+inline constexpr const char* crack_main_path = "main_path";                       // [point, 2] [m]
+inline constexpr const char* crack_disk_group = "disk_crack";                     // [particle]
+inline constexpr const char* crack_bond_group = "bond_crack";                     // [bond]
+inline constexpr const char* crack_disk_failed_at = "disk_failed_at"; // [particle]: step
+inline constexpr const char* crack_bond_broken_at = "bond_broken_at"; // [bond]: step
+inline constexpr const char* crack_inclusions = "inclusions";         // [n, 3] [m]
+inline constexpr const char* crack_load_axis = "load_axis";           // [2]
+// The Love–Weber grid of a failure run: /mesoscale/grid's nodes, and per frame σ_h and ⟨σ_h⟩₊
+// [frame, row, column] under the cell dataset names.
 
 } // namespace cdem::layout

@@ -37,29 +37,13 @@ void write_element(hid_t group, const std::string& name, const std::vector<Frame
 }
 
 // One frame of an H5MD element as an XDMF hyperslab of its [frame, particle(, xy)] value.
-std::string xdmf_frame(const std::string& h5_name, const char* element, std::size_t frame,
+std::string xdmf_frame(const std::string& h5_name, const std::string& element, std::size_t frame,
                        std::size_t frames, std::size_t particles, std::size_t components) {
-    std::ostringstream s, dims, full, start, count;
-    dims << particles;
-    full << frames << ' ' << particles;
-    start << frame << " 0";
-    count << "1 " << particles;
-    std::string stride = "1 1";
-    if (components > 1) {
-        dims << ' ' << components;
-        full << ' ' << components;
-        start << " 0";
-        count << ' ' << components;
-        stride = "1 1 1";
-    }
-    const std::size_t rank = components > 1 ? 3 : 2;
-    s << "<DataItem ItemType=\"HyperSlab\" Dimensions=\"" << dims.str() << "\">\n"
-      << "<DataItem Dimensions=\"3 " << rank << "\">" << start.str() << ' ' << stride << ' '
-      << count.str() << "</DataItem>\n"
-      << "<DataItem Format=\"HDF\" NumberType=\"Float\" Precision=\"8\" Dimensions=\"" << full.str()
-      << "\">" << h5_name << ':' << layout::particles << '/' << element
-      << "/value</DataItem>\n</DataItem>\n";
-    return s.str();
+    std::vector<std::size_t> rest{particles};
+    if (components > 1)
+        rest.push_back(components);
+    return xdmf_hyperslab(h5_name, std::string(layout::particles) + '/' + element + "/value", frame,
+                          frames, rest);
 }
 
 std::string xdmf_constant(const std::string& h5_name, const std::string& name,
@@ -83,20 +67,45 @@ std::string xdmf_item(const std::string& h5_name, const std::string& dataset,
 
 } // namespace
 
+std::string xdmf_hyperslab(const std::string& h5_name, const std::string& dataset,
+                           std::size_t frame, std::size_t frames,
+                           const std::vector<std::size_t>& rest, const char* type, int precision) {
+    std::ostringstream s, dims, full, start, count, stride;
+    full << frames;
+    start << frame;
+    count << 1;
+    stride << 1;
+    for (std::size_t k = 0; k < rest.size(); ++k) {
+        dims << (k ? " " : "") << rest[k];
+        full << ' ' << rest[k];
+        start << " 0";
+        count << ' ' << rest[k];
+        stride << " 1";
+    }
+    s << "<DataItem ItemType=\"HyperSlab\" Dimensions=\"" << dims.str() << "\">\n"
+      << "<DataItem Dimensions=\"3 " << rest.size() + 1 << "\">" << start.str() << ' '
+      << stride.str() << ' ' << count.str() << "</DataItem>\n"
+      << "<DataItem Format=\"HDF\" NumberType=\"" << type << "\" Precision=\"" << precision
+      << "\" Dimensions=\"" << full.str() << "\">" << h5_name << ':' << dataset
+      << "</DataItem>\n</DataItem>\n";
+    return s.str();
+}
+
 Frame reference_frame(const Particles& p) {
     Frame f{0,
             0.0,
             {},
             p.phi0,
             std::vector<double>(2 * p.size(), 0.0),
-            std::vector<double>(2 * p.size(), 0.0)};
+            std::vector<double>(2 * p.size(), 0.0),
+            {}};
     for (std::size_t k = 0; k < p.size(); ++k)
         f.position.insert(f.position.end(), {p.x0[k], p.y0[k]});
     return f;
 }
 
 Frame current_frame(const Particles& p, std::int64_t step, double time) {
-    Frame f{step, time, {}, p.phi, {}, {}};
+    Frame f{step, time, {}, p.phi, {}, {}, {}};
     for (std::size_t k = 0; k < p.size(); ++k) {
         f.position.insert(f.position.end(), {p.x[k], p.y[k]});
         f.velocity.insert(f.velocity.end(), {p.vx[k], p.vy[k]});
@@ -137,6 +146,21 @@ void write_particles(hid_t file, const Particles& p, const std::vector<Frame>& f
     write_element(group.id(), layout::rotation, frames, &Frame::rotation, n, 1);
     write_element(group.id(), layout::velocity, frames, &Frame::velocity, n, 2);
     write_element(group.id(), layout::force, frames, &Frame::force, n, 2);
+    if (!frames.empty())
+        for (std::size_t q = 0; q < frames.front().scalars.size(); ++q) {
+            const Handle element = h5::create_group(group.id(), frames.front().scalars[q].first);
+            std::vector<std::int64_t> steps;
+            std::vector<double> times, values;
+            for (const auto& f : frames) {
+                steps.push_back(f.step);
+                times.push_back(f.time);
+                values.insert(values.end(), f.scalars[q].second.begin(), f.scalars[q].second.end());
+            }
+            const hsize_t count = frames.size();
+            h5::write(element.id(), "step", steps, {count});
+            h5::write(element.id(), "time", times, {count});
+            h5::write(element.id(), "value", values, {count, n});
+        }
     h5::write(group.id(), layout::radius, p.radius, {n});
     std::vector<std::int32_t> species(p.size());
     for (std::size_t k = 0; k < p.size(); ++k)
@@ -179,6 +203,11 @@ void write_xdmf(const std::filesystem::path& xdmf, const std::string& h5_name,
             out << xdmf_constant(h5_name, name, n, "Float", 8);
         const std::pair<const char*, std::size_t> fields[] = {
             {layout::rotation, 1}, {layout::velocity, 2}, {layout::force, 2}};
+        for (const auto& scalar : frames[frame].scalars)
+            out << "<Attribute Name=\"" << scalar.first
+                << "\" AttributeType=\"Scalar\" Center=\"Node\">\n"
+                << xdmf_frame(h5_name, scalar.first, frame, frames.size(), n, 1)
+                << "</Attribute>\n";
         for (const auto& [element, components] : fields)
             out << "<Attribute Name=\"" << element << "\" AttributeType=\""
                 << (components == 1 ? "Scalar" : "Vector") << "\" Center=\"Node\">\n"
@@ -240,6 +269,14 @@ std::vector<std::int64_t> xdmf_polygon_connectivity(const std::vector<std::int64
             out.push_back(v);
     }
     return out;
+}
+
+std::vector<double> grid_nodes(double origin, double cell, std::int32_t cells, double extent) {
+    std::vector<double> nodes(static_cast<std::size_t>(cells) + 1);
+    for (std::int32_t k = 0; k < cells; ++k)
+        nodes[static_cast<std::size_t>(k)] = origin + k * cell;
+    nodes.back() = origin + extent;
+    return nodes;
 }
 
 std::filesystem::path xdmf_path(const std::filesystem::path& h5_path) {

@@ -16,18 +16,21 @@
 
 namespace cdem::io {
 
+// A per-particle field: its name and one value per particle.
+using ParticleScalar = std::pair<std::string, std::vector<double>>;
+
 struct Frame {
     std::int64_t step;
     double time;
     std::vector<double> position, rotation, velocity, force; // [particle(, xy)]
+    // Per-frame scalars (H5MD elements [frame, particle]): every frame of a file has the same
+    // names in the same order.
+    std::vector<ParticleScalar> scalars;
 };
 // The reference configuration (x0, y0, φ0) at rest, step 0.
 Frame reference_frame(const Particles& p);
 // The current state of the store.
 Frame current_frame(const Particles& p, std::int64_t step, double time);
-
-// A per-particle constant written beside radius and species (e.g. coordination).
-using ParticleScalar = std::pair<std::string, std::vector<double>>;
 
 // Root attributes: schema name and version, cdem version; /config with the resolved TOML.
 void write_header(hid_t file, const char* schema, const std::string& resolved_toml);
@@ -44,6 +47,13 @@ void write_xdmf(const std::filesystem::path& xdmf, const std::string& h5_name,
                 const std::vector<Frame>& frames, std::size_t particles,
                 const std::vector<ParticleScalar>& extra,
                 const std::vector<std::string>& grids = {});
+
+// Frame `frame` of a float64 dataset [frames, rest...] as an XDMF hyperslab of dimensions
+// `rest` (e.g. {particles, 2}).
+std::string xdmf_hyperslab(const std::string& h5_name, const std::string& dataset,
+                           std::size_t frame, std::size_t frames,
+                           const std::vector<std::size_t>& rest, const char* type = "Float",
+                           int precision = 8);
 
 // A cell-centred scalar of an XDMF mesh: its name in ParaView and its float64 HDF5 dataset.
 struct XdmfCellField {
@@ -65,6 +75,10 @@ std::string xdmf_polygon_grid(const std::string& h5_name, const std::string& nam
 // XDMF Mixed connectivity of polygons stored one after another, polygon c being vertices
 // [offsets[c], offsets[c + 1]): per polygon 3 (XDMF's polygon), its vertex count, its vertex ids.
 std::vector<std::int64_t> xdmf_polygon_connectivity(const std::vector<std::int64_t>& offsets);
+
+// Node coordinates of a square grid of `cells` cells of side `cell` from `origin`: multiples of
+// the side, the last one clipped to origin + extent.
+std::vector<double> grid_nodes(double origin, double cell, std::int32_t cells, double extent);
 
 // `path` with extension .xdmf.
 std::filesystem::path xdmf_path(const std::filesystem::path& h5_path);

@@ -492,6 +492,7 @@ CrackPictureImage render_crack_picture(const CrackPicture& pic) {
                                         std::to_string(pic.bond_i[k]) + " and " +
                                         std::to_string(pic.bond_j[k]) + ", but there are " +
                                         std::to_string(n) + " disks");
+    check_size(pic.path_y.size(), pic.path_x.size(), false, "path_y", "path_x points");
     const Box& box = pic.box;
     if (!(box.width() > 0.0) || !(box.height() > 0.0) || !std::isfinite(box.width()) ||
         !std::isfinite(box.height()))
@@ -558,6 +559,10 @@ CrackPictureImage render_crack_picture(const CrackPicture& pic) {
     legend.push_back({1, st.failed_disk, "failed"});
     if (any_fibre)
         legend.push_back({1, st.fibre_disk, "fibre"});
+    if (pic.path_x.size() > 1)
+        legend.push_back({0, st.crack_path, "main crack"});
+    if (!pic.tools.empty())
+        legend.push_back({1, st.tool, "tool"});
 
     // Layout [px]: margin, specimen, margin, panel (colour bar, ticks, legend), margin.
     const int u = std::max(1, pic.width / 800); // font pixel
@@ -636,6 +641,10 @@ CrackPictureImage render_crack_picture(const CrackPicture& pic) {
         cv.ring(px(f.x), py(f.y), f.radius * scale, outline_hw, st.fibre_outline, spec_clip);
     for (const Circle& h : pic.holes)
         cv.ring(px(h.x), py(h.y), h.radius * scale, outline_hw, st.hole_outline, spec_clip);
+    for (const Circle& t : pic.tools) {
+        cv.fill_disk(px(t.x), py(t.y), t.radius * scale, st.tool, spec_clip);
+        cv.ring(px(t.x), py(t.y), t.radius * scale, outline_hw, st.tool_outline, spec_clip);
+    }
     // broken bonds: cracks first, debonding on top
     const double mean_r_px = n > 0 ? radius_sum / static_cast<double>(n) * scale : 0.0;
     const double crack_w = std::max(1.5 * u, 0.6 * mean_r_px);
@@ -652,6 +661,11 @@ CrackPictureImage render_crack_picture(const CrackPicture& pic) {
             cv.segment(px(pic.x[i]), py(pic.y[i]), px(pic.x[j]), py(pic.y[j]), 0.5 * crack_w,
                        interface ? st.debond : st.crack, spec_clip);
         }
+
+    // the main crack's path over the broken bonds, thinner than them
+    for (std::size_t k = 1; k < pic.path_x.size(); ++k)
+        cv.segment(px(pic.path_x[k - 1]), py(pic.path_y[k - 1]), px(pic.path_x[k]),
+                   py(pic.path_y[k]), 0.25 * crack_w, st.crack_path, spec_clip);
 
     // the panel
     const int panel_x = 2 * m + spec_w; // its left edge; contents start one margin in

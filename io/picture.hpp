@@ -32,6 +32,9 @@ struct CrackPictureStyle {
     Rgb fibre_outline{60, 60, 60};  // fibre circles
     Rgb hole_outline{0, 0, 0};      // holes
     Rgb box_outline{190, 190, 190}; // the bounding box
+    Rgb tool{215, 215, 215};        // rigid tools (rollers, indenter), filled
+    Rgb tool_outline{60, 60, 60};
+    Rgb crack_path{255, 140, 0}; // the main crack's polyline
     Rgb text{0, 0, 0};
 };
 
@@ -49,8 +52,10 @@ struct CrackPicture {
     std::span<const std::int32_t> bond_i, bond_j;
     std::span<const BondFamily> bond_family;
     std::span<const BondState> bond_state;
-    std::span<const Circle> fibres, holes; // outlined
-    Box box;                               // the region drawn [m]
+    std::span<const Circle> fibres, holes;  // outlined
+    std::span<const Circle> tools;          // rigid disk tools, filled (they may overhang the box)
+    std::span<const double> path_x, path_y; // the main crack's polyline [m] (empty: none)
+    Box box;                                // the region drawn [m]
     int width = 1600; // image width [px], colour-bar panel included; the height follows the box
     double clip_percentile = 99.0;   // top of the colour scale: this percentile of the matrix disks
     std::optional<double> field_max; // or this value (field units), e.g. shared by a series

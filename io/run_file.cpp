@@ -114,15 +114,6 @@ void write_cell_fields(hid_t group, const std::vector<hsize_t>& shape,
     set_unit(group, layout::cell_area, "m^2");
 }
 
-// Node coordinates of the grid: multiples of the cell side, the last one clipped to the box.
-std::vector<double> grid_nodes(double origin, double cell, std::int32_t cells, double extent) {
-    std::vector<double> nodes(static_cast<std::size_t>(cells) + 1);
-    for (std::int32_t k = 0; k < cells; ++k)
-        nodes[static_cast<std::size_t>(k)] = origin + k * cell;
-    nodes.back() = origin + extent;
-    return nodes;
-}
-
 void write_mesoscale(hid_t file, const TensionResult& r) {
     {
         const GridStress& g = r.mesoscale;

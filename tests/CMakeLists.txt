@@ -36,9 +36,16 @@ cdem_test(test_picture)
 find_package(ZLIB REQUIRED) # test_picture reads the PNG back with zlib
 target_link_libraries(test_picture PRIVATE ZLIB::ZLIB)
 cdem_test(test_contact)
+cdem_test(test_crack)
 
 # The run file as Python users open it (h5py from Debian's python3).
 add_test(NAME h5py_reads_the_run_file
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_run_file.py $<TARGET_FILE:cdem>
                  ${PROJECT_SOURCE_DIR}/configs/demo/lattice_tension.toml
                  ${CMAKE_CURRENT_BINARY_DIR}/h5py_check)
+
+# A failure run's frames, bonds and grid per frame, and their XDMF, as h5py users open them.
+add_test(NAME h5py_reads_the_failure_file
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_fracture_file.py $<TARGET_FILE:cdem>
+                 ${PROJECT_SOURCE_DIR}/configs/cases/plate_with_hole.toml
+                 ${CMAKE_CURRENT_BINARY_DIR}/h5py_failure_check)

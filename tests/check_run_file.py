@@ -139,16 +139,22 @@ def resolve(item, workdir):
     return data
 
 
-def check_xdmf(xdmf, workdir, n):
-    """Every HDF DataItem of the XDMF companion resolves to an array of its declared shape; the
-    particle frames, the grid and the polygons are consistent with their topologies."""
+def parse_xdmf(xdmf, workdir):
+    """The XDMF tree, its top-level grids by name, and how many HDF DataItems it has; every one
+    of them resolves to an array of its declared shape."""
     root = ElementTree.parse(xdmf).getroot()
     resolved = 0
     for item in root.iter("DataItem"):
         if item.get("Format") == "HDF":
             resolve(item, workdir)
             resolved += 1
-    grids = {grid.get("Name"): grid for grid in root.findall("./Domain/Grid")}
+    return root, {grid.get("Name"): grid for grid in root.findall("./Domain/Grid")}, resolved
+
+
+def check_xdmf(xdmf, workdir, n):
+    """Every HDF DataItem of the XDMF companion resolves to an array of its declared shape; the
+    particle frames, the grid and the polygons are consistent with their topologies."""
+    root, grids, resolved = parse_xdmf(xdmf, workdir)
     assert set(grids) == {"particles", "mesoscale_grid", "mesoscale_voronoi"}, set(grids)
 
     frames = grids["particles"].findall("Grid")

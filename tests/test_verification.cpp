@@ -13,7 +13,7 @@ namespace {
 
 std::vector<cdem::VerificationResult> run_case(const std::string& name) {
     cdem::VerificationOptions options;
-    for (const char* c : {"single_fibre", "plate_with_hole"})
+    for (const char* c : {"single_fibre", "plate_with_hole", "three_point_bending"})
         options.cases.emplace(c, cdem::config::load_file(std::string(CDEM_SOURCE_DIR) +
                                                          "/configs/cases/" + c + ".toml"));
     const auto cases = cdem::verification_cases(cdem::config::defaults(), options);
@@ -52,8 +52,8 @@ TEST(Verification, PackingMeetsItsTargets) {
 
 // The failure checks of `cdem validate` (MODEL.md §7, §8) at CI size.
 TEST(Verification, FailureChecksHold) {
-    for (const char* name :
-         {"ddzm_bond", "energy_balance", "fibre_competition"}) { // not plate_hole_crack: open
+    for (const char* name : {"ddzm_bond", "energy_balance", "fibre_competition", "bending_crack"}) {
+        // not plate_hole_crack: it does not hold (README, Verification)
         const auto results = run_case(name);
         ASSERT_FALSE(results.empty()) << name;
         for (const auto& r : results) {
