@@ -184,6 +184,7 @@ std::vector<std::size_t> simplify(const std::vector<double>& x, const std::vecto
 
 struct Group {
     std::vector<std::int32_t> disks, bonds;
+    std::size_t seed = 0; // element (disk k is k, bond k is n + k) where the crack began to grow
 };
 
 Crack measure(const Particles& p, const Bonds& b, const CrackInput& in, const Group& g, double ax,
@@ -276,17 +277,14 @@ Crack measure(const Particles& p, const Bonds& b, const CrackInput& in, const Gr
                        ? std::abs(0.5 * std::atan2(sin2, cos2)) * 180.0 / std::numbers::pi
                        : nan;
 
-    // initiation: earliest step, a disk before a bond at equal steps
-    const bool disk_first =
-        !c.disks.empty() &&
-        (c.bonds.empty() || in.disk_failed_at[static_cast<std::size_t>(c.disks.front())] <=
-                                in.bond_broken_at[static_cast<std::size_t>(c.bonds.front())]);
-    if (disk_first) {
-        c.initiation_step = in.disk_failed_at[static_cast<std::size_t>(c.disks.front())];
-        c.initiation_x = px.front(), c.initiation_y = py.front();
+    // initiation: the element the crack grew from (crack_pattern's elder rule)
+    if (g.seed < p.size()) {
+        c.initiation_step = in.disk_failed_at[g.seed];
+        c.initiation_x = p.x[g.seed], c.initiation_y = p.y[g.seed];
     } else {
-        c.initiation_step = in.bond_broken_at[static_cast<std::size_t>(c.bonds.front())];
-        midpoint(c.bonds.front(), c.initiation_x, c.initiation_y);
+        const auto k = static_cast<std::int32_t>(g.seed - p.size());
+        c.initiation_step = in.bond_broken_at[static_cast<std::size_t>(k)];
+        midpoint(k, c.initiation_x, c.initiation_y);
     }
     c.initiation_inclusion = -1;
     c.initiation_distance = nan;
@@ -332,6 +330,12 @@ CrackPattern crack_pattern(const Particles& p, const Bonds& b, const CrackInput&
     // elements: disk k is k, bond k is n + k
     auto failed = [&](std::size_t k) { return in.disk_failed_at[k] >= 0; };
     UnionFind uf(n + m);
+    // every union, kept as an edge for the growth history below
+    std::vector<std::pair<std::size_t, std::size_t>> links;
+    auto link = [&](std::size_t a, std::size_t c) {
+        uf.unite(a, c);
+        links.emplace_back(a, c);
+    };
     std::vector<std::size_t> first_bond(n, m); // first broken bond seen at each disk
     for (std::size_t k = 0; k < m; ++k) {
         if (in.bond_broken_at[k] < 0)
@@ -339,11 +343,11 @@ CrackPattern crack_pattern(const Particles& p, const Bonds& b, const CrackInput&
         for (const std::int32_t end : {b.i[k], b.j[k]}) {
             const auto d = static_cast<std::size_t>(end);
             if (failed(d))
-                uf.unite(n + k, d);
+                link(n + k, d);
             if (first_bond[d] == m)
                 first_bond[d] = k;
             else
-                uf.unite(n + k, n + first_bond[d]);
+                link(n + k, n + first_bond[d]);
         }
     }
 
@@ -373,7 +377,7 @@ CrackPattern crack_pattern(const Particles& p, const Bonds& b, const CrackInput&
                         continue;
                     for (const std::size_t j : it->second)
                         if (j > k && distance(p.x[k], p.y[k], p.x[j], p.y[j]) <= h)
-                            uf.unite(k, j);
+                            link(k, j);
                 }
         }
     }
@@ -396,6 +400,51 @@ CrackPattern crack_pattern(const Particles& p, const Bonds& b, const CrackInput&
     for (std::size_t k = 0; k < m; ++k)
         if (in.bond_broken_at[k] >= 0)
             group_of(n + k).bonds.push_back(static_cast<std::int32_t>(k));
+
+    // Where each crack began to grow: replay the links in the order they appeared (a link exists
+    // from the later of its two elements' steps) and, when two clusters meet, keep the seed of
+    // the larger one (more failed disks, then more broken bonds, then the earlier seed): the
+    // "elder rule" of merging clusters. A lone early failure that a growing crack later absorbs
+    // is a precursor, not the crack's origin.
+    std::vector<std::int64_t> time(n + m);
+    for (std::size_t k = 0; k < n; ++k)
+        time[k] = in.disk_failed_at[k];
+    for (std::size_t k = 0; k < m; ++k)
+        time[n + k] = in.bond_broken_at[k];
+    auto active = [&](const std::pair<std::size_t, std::size_t>& e) {
+        return std::max(time[e.first], time[e.second]);
+    };
+    std::sort(links.begin(), links.end(), [&](const auto& l, const auto& r) {
+        return active(l) != active(r) ? active(l) < active(r) : l < r;
+    });
+    struct Cluster {
+        std::int64_t disks, bonds;
+        std::size_t seed;
+    };
+    std::vector<Cluster> cluster(n + m);
+    for (std::size_t e = 0; e < n + m; ++e)
+        cluster[e] = {e < n ? 1 : 0, e < n ? 0 : 1, e};
+    UnionFind growth(n + m);
+    auto older = [&](std::size_t a, std::size_t c) {
+        return time[a] != time[c] ? time[a] < time[c] : a < c;
+    };
+    for (const auto& [a, c] : links) {
+        const std::size_t ra = growth.find(a), rc = growth.find(c);
+        if (ra == rc)
+            continue;
+        const Cluster &ka = cluster[ra], &kc = cluster[rc];
+        const bool a_wins = ka.disks != kc.disks   ? ka.disks > kc.disks
+                            : ka.bonds != kc.bonds ? ka.bonds > kc.bonds
+                                                   : older(ka.seed, kc.seed);
+        const Cluster merged{ka.disks + kc.disks, ka.bonds + kc.bonds, a_wins ? ka.seed : kc.seed};
+        growth.unite(ra, rc);
+        cluster[growth.find(ra)] = merged;
+    }
+    for (Group& g : groups) {
+        const std::size_t e = g.disks.empty() ? n + static_cast<std::size_t>(g.bonds.front())
+                                              : static_cast<std::size_t>(g.disks.front());
+        g.seed = cluster[growth.find(e)].seed;
+    }
 
     std::vector<Crack> cracks;
     cracks.reserve(groups.size());

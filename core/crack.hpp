@@ -54,15 +54,20 @@
 //   direction (its zig-zag is the tortuosity), where a mean of folded angles would tilt it
 //   (segments at 90° ± 25° would average 65°). NaN for a zero-length polyline, or when the
 //   doubled angles cancel (an L of equal arms across and along the load).
-// - Initiation: the earliest element of the group by step; at equal steps a failed disk before a
-//   broken bond (RDEF breaks the bonds of a disk in the step it fails: the disk is the cause),
-//   then the lowest index. Its site is the disk's centre or the bond's midpoint. The inclusion
-//   (fibre, or hole) whose edge is nearest to the site, |d − r| with d the distance from its
-//   centre, ties to the lowest index, gives initiation_distance = |d − r| and initiation_angle =
-//   the polar angle of the site around its centre to the load axis, folded to [0°, 90°] (0 = the
-//   pole on the load axis, where the interface's radial stress peaks around a stiff fibre; 90 =
-//   the equator, where the hoop stress peaks at a hole); NaN if the site is at the centre. With no
-//   inclusion given: initiation_inclusion = −1, distance and angle NaN.
+// - Initiation: where the crack began to grow. The links of the grouping are replayed in the
+//   order they appeared (a link exists from the later step of its two elements); when two
+//   clusters meet, the merged one keeps the origin of the larger (more failed disks, then more
+//   broken bonds, then the earlier origin, then the lower element: disks before bonds, a disk
+//   failing in the step its bonds break being their cause), the "elder rule" of merging
+//   clusters. A lone early failure that a growing crack absorbs later (scattered damage ahead
+//   of the crack, within failure.crack_link) is a precursor, not the crack's origin: it is still
+//   the group's earliest element, first in `disks`. Its site is the disk's centre or the bond's
+//   midpoint. The inclusion (fibre, or hole) whose edge is nearest to the site, |d − r| with d the
+//   distance from its centre, ties to the lowest index, gives initiation_distance = |d − r| and
+//   initiation_angle = the polar angle of the site around its centre to the load axis, folded to
+//   [0°, 90°] (0 = the pole on the load axis, where the interface's radial stress peaks around a
+//   stiff fibre; 90 = the equator, where the hoop stress peaks at a hole); NaN if the site is at
+//   the centre. With no inclusion given: initiation_inclusion = −1, distance and angle NaN.
 // - Order of the cracks: largest first (most failed disks, then most broken bonds, then earliest
 //   initiation step, then the lowest failed-disk index, then the lowest bond index), a total
 //   order, so cracks[0] is the main crack.
@@ -98,7 +103,7 @@ struct Crack {
     double tortuosity;                  // length / end_to_end; NaN if end_to_end = 0
     double mean_angle; // [°] length-weighted mean angle of the segments to the load axis, folded
                        // to [0, 90] (90 = across the load); NaN for a zero-length polyline
-    std::int64_t initiation_step;      // earliest failure in the group
+    std::int64_t initiation_step;      // when the crack began to grow (its origin, header)
     double initiation_x, initiation_y; // that disk's centre, or that bond's midpoint [m]
     std::int32_t initiation_inclusion; // inclusion whose edge is nearest the site; −1: none given
     double initiation_distance;        // |d − r| from that inclusion's edge [m]; NaN if none

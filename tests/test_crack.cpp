@@ -402,10 +402,41 @@ TEST(CrackGeometry, VShapedCrackHasTheTortuosityOfItsGeometry) {
 // ---------------------------------------------------------------------------------------------
 // Debonding and initiation sites
 
-// Every interface bond around a fibre broken, no disk failed: one crack of bonds alone. Its
-// earliest bond is placed at the pole (on the load axis) or at the equator; the initiation site
-// is that bond's midpoint, on the fibre (not on the decoy circle listed first), at the polar
-// angle of that midpoint, within a disk of the fibre's edge.
+// The elder rule: a lone disk fails early far from where the crack starts; the crack then grows
+// from its own origin along a row and, at its end, comes within failure.crack_link of the early
+// disk, which joins it. The crack's initiation is where it grew from, not the precursor, which
+// is still the earliest failure of the group; with the precursor failing after the row started
+// it is absorbed the same way.
+TEST(CrackInitiation, AbsorbedPrecursorIsNotTheOrigin) {
+    for (const std::int64_t precursor_step : {1, 50}) {
+        Specimen s = lattice(40, 12);
+        std::vector<std::pair<Cell, std::int64_t>> failures;
+        for (std::int64_t c = 5; c < 30; ++c) // the row grows from column 5 to 29
+            failures.push_back({{5, c}, 10 + 10 * (c - 5)});
+        // two rows up and two columns past the row's end (5.3 R from it): no bond path joins
+        // them, the link distance does
+        failures.push_back({{7, 31}, precursor_step});
+        CrackInput in = rdef(s, failures);
+        in.link_distance = 8.0 * R;
+        const CrackPattern cp = cdem::crack_pattern(s.p, s.b, in);
+        ASSERT_EQ(cp.cracks.size(), 1u);
+        const auto& k = cp.cracks[0];
+        const auto origin = static_cast<std::size_t>(id(s, {5, 5}));
+        EXPECT_EQ(k.initiation_step, 10) << "precursor at step " << precursor_step;
+        EXPECT_EQ(k.initiation_x, s.p.x[origin]);
+        EXPECT_EQ(k.initiation_y, s.p.y[origin]);
+        EXPECT_EQ(in.disk_failed_at[static_cast<std::size_t>(k.disks.front())],
+                  std::min<std::int64_t>(precursor_step, 10));
+        in.link_distance = 0.0; // unlinked, the precursor is its own crack
+        EXPECT_EQ(cdem::crack_pattern(s.p, s.b, in).cracks.size(), 2u);
+    }
+}
+
+// Every interface bond around a fibre broken, no disk failed: one crack of bonds alone. The
+// debonding starts at the pole (on the load axis) or at the equator and spreads both ways round
+// the fibre (each bond breaks later the farther its midpoint is, in polar angle, from the
+// start); the initiation site is the first bond's midpoint, on the fibre (not on the decoy
+// circle listed first), at the polar angle of that midpoint, within a disk of the fibre's edge.
 TEST(CrackInitiation, DebondedRingStartsAtItsEarliestBond) {
     for (const double target : {0.0, 90.0}) {
         Specimen s{cdem::triangular_lattice({31, 35, R, 2500.0, 1.0}), {}, 31, 35};
@@ -435,6 +466,16 @@ TEST(CrackInitiation, DebondedRingStartsAtItsEarliestBond) {
                 best = std::abs(angle - target), first = k, mx = x, my = y;
         }
         ASSERT_GT(interface, 40);
+        const double start = std::atan2(my - fibre.y, mx - fibre.x);
+        for (std::size_t k = 0; k < s.b.size(); ++k) {
+            if (s.b.family[k] != cdem::BondFamily::interface || k == first)
+                continue;
+            const auto i = static_cast<std::size_t>(s.b.i[k]),
+                       j = static_cast<std::size_t>(s.b.j[k]);
+            const double x = 0.5 * (s.p.x[i] + s.p.x[j]), y = 0.5 * (s.p.y[i] + s.p.y[j]);
+            const double gap = std::remainder(std::atan2(y - fibre.y, x - fibre.x) - start, 2 * pi);
+            in.bond_broken_at[k] = 101 + static_cast<std::int64_t>(std::abs(gap) * 180.0 / pi);
+        }
         in.bond_broken_at[first] = 100;
         const CrackPattern cp = cdem::crack_pattern(s.p, s.b, in);
         ASSERT_EQ(cp.cracks.size(), 1u);
