@@ -11,9 +11,10 @@ cmake --preset release >/dev/null
 cmake --build --preset release -j "$(nproc)"
 
 mkdir -p "$out"
-# Every verification case but plate_hole_crack, which does not hold yet (README, Verification).
+# Every verification case at CI size but plate_hole_crack, which holds at full size only
+# (`cdem validate plate_hole_crack --full`: 10 plates of 10^4 disks, 4 minutes; README).
 build/release/app/cdem validate cantilever two_disk_energy packing volume_average calibration \
-  cell_size ddzm_bond energy_balance fibre_competition kirsch
+  cell_size ddzm_bond energy_balance bending_crack fibre_competition kirsch
 build/release/app/cdem run configs/demo/lattice_tension.toml -o "$out/lattice_tension.h5"
 /usr/bin/python3 scripts/plot_run.py "$out/lattice_tension.h5" -o "$out/lattice_tension.png"
 build/release/app/cdem pack configs/packing/default.toml -o "$out/packing.h5"

@@ -1,6 +1,9 @@
 include(GoogleTest)
 
 # One GoogleTest executable per test file; ctest runs each test case as its own test.
+# An optional second argument labels its tests (ctest -L / -LE): "full_size" tests run the
+# issue's full-size checks, in the release preset only (the debug preset excludes the label:
+# under the sanitizers they would take an hour; the same code runs there at smaller sizes).
 function(cdem_test name)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE cdem_config cdem_io Boost::headers GTest::gtest GTest::gtest_main)
@@ -8,7 +11,11 @@ function(cdem_test name)
     CDEM_BINARY="$<TARGET_FILE:cdem>"
     CDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(${name} cdem)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  set(label ${ARGN})
+  if(NOT label)
+    set(label unit)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1200 LABELS ${label})
 endfunction()
 
 cdem_test(test_beam)
@@ -37,6 +44,7 @@ find_package(ZLIB REQUIRED) # test_picture reads the PNG back with zlib
 target_link_libraries(test_picture PRIVATE ZLIB::ZLIB)
 cdem_test(test_contact)
 cdem_test(test_crack)
+cdem_test(test_full_size full_size)
 
 # The run file as Python users open it (h5py from Debian's python3).
 add_test(NAME h5py_reads_the_run_file

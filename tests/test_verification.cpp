@@ -53,7 +53,7 @@ TEST(Verification, PackingMeetsItsTargets) {
 // The failure checks of `cdem validate` (MODEL.md §7, §8) at CI size.
 TEST(Verification, FailureChecksHold) {
     for (const char* name : {"ddzm_bond", "energy_balance", "fibre_competition", "bending_crack"}) {
-        // not plate_hole_crack: it does not hold (README, Verification)
+        // plate_hole_crack holds at full size only: tests/test_full_size.cpp
         const auto results = run_case(name);
         ASSERT_FALSE(results.empty()) << name;
         for (const auto& r : results) {
