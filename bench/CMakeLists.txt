@@ -8,3 +8,8 @@ target_link_libraries(cdem_bench PRIVATE cdem_config Boost::headers benchmark::b
 # cdem_bench's and the CSV reporter of scripts/bench.sh aborts on unseen counters.
 add_executable(cdem_contact_bench contact_bench.cpp)
 target_link_libraries(cdem_contact_bench PRIVATE cdem_core Boost::headers benchmark::benchmark)
+# A failure run's step and its stages on the single-fibre case (failure_bench.cpp): its own
+# executable, for the same reason, and because its fixture reads configs/cases/single_fibre.toml.
+add_executable(cdem_failure_bench failure_bench.cpp)
+target_link_libraries(cdem_failure_bench PRIVATE cdem_config benchmark::benchmark)
+target_compile_definitions(cdem_failure_bench PRIVATE CDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
