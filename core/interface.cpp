@@ -263,17 +263,18 @@ namespace {
     throw std::invalid_argument(s.str());
 }
 
-// One loop per softening law, so the law's branch is decided once per call.
-template <Softening Law>
+// One loop per softening law, so the law's branch is decided once per call. next(k) gives
+// the bond after k to visit (in increasing order), or a value ≥ b.size() to stop.
+template <Softening Law, class Next>
 std::size_t interface_loop(Bonds& b, Particles& p, const InterfaceLaw& law, std::int64_t step,
-                           std::vector<InterfaceEvent>& events) {
+                           std::vector<InterfaceEvent>& events, std::size_t k, Next next) {
     const std::size_t first = events.size();
     const double beta2 = law.mode_mixity * law.mode_mixity;
     const std::size_t n = b.size();
     // The curve of the last softening bond, reused for the next one of the same k_0.
     double curve_k0 = std::numeric_limits<double>::quiet_NaN();
     InterfaceCurve c{};
-    for (std::size_t k = 0; k < n; ++k) {
+    for (; k < n; k = next(k)) {
         if (b.family[k] != BondFamily::interface || b.state[k] != BondState::intact)
             continue;
         const std::int32_t i = b.i[k], j = b.j[k];
@@ -341,9 +342,38 @@ void check_store(const Bonds& b) {
 std::size_t accumulate_interface_forces(Bonds& b, Particles& p, const InterfaceLaw& law,
                                         std::int64_t step, std::vector<InterfaceEvent>& events) {
     check_store(b);
+    auto next = [](std::size_t k) { return k + 1; };
     if (law.softening == Softening::exponential)
-        return interface_loop<Softening::exponential>(b, p, law, step, events);
-    return interface_loop<Softening::bilinear>(b, p, law, step, events);
+        return interface_loop<Softening::exponential>(b, p, law, step, events, 0, next);
+    return interface_loop<Softening::bilinear>(b, p, law, step, events, 0, next);
+}
+
+std::vector<std::int32_t> interface_bonds(const Bonds& b) {
+    std::vector<std::int32_t> out;
+    for (std::size_t k = 0; k < b.size(); ++k)
+        if (b.family[k] == BondFamily::interface)
+            out.push_back(static_cast<std::int32_t>(k));
+    return out;
+}
+
+std::size_t accumulate_interface_forces(Bonds& b, Particles& p, const InterfaceLaw& law,
+                                        const std::vector<std::int32_t>& members, std::int64_t step,
+                                        std::vector<InterfaceEvent>& events) {
+    check_store(b);
+    const std::size_t n = b.size(), m = members.size();
+    for (std::size_t q = 0; q < m; ++q)
+        if (static_cast<std::size_t>(members[q]) >= n || (q > 0 && members[q] <= members[q - 1]))
+            throw std::logic_error("accumulate_interface_forces: the member list is not an "
+                                   "increasing list of bonds of the store");
+    if (m == 0)
+        return 0;
+    // the position in `members` of the bond visited, advanced with it
+    std::size_t q = 0;
+    auto next = [&](std::size_t) { return ++q < m ? static_cast<std::size_t>(members[q]) : n; };
+    const auto first = static_cast<std::size_t>(members[0]);
+    if (law.softening == Softening::exponential)
+        return interface_loop<Softening::exponential>(b, p, law, step, events, first, next);
+    return interface_loop<Softening::bilinear>(b, p, law, step, events, first, next);
 }
 
 double interface_strain_energy(const Bonds& b, const Particles& p) {

@@ -244,6 +244,16 @@ struct InterfaceEvent {
 // validate_interface_law once before the run to hear it at once.
 std::size_t accumulate_interface_forces(Bonds& b, Particles& p, const InterfaceLaw& law,
                                         std::int64_t step, std::vector<InterfaceEvent>& events);
+// The same over a list of bonds: `members` must hold every interface bond of the store, in
+// increasing order (interface_bonds(b)); other bonds in it are skipped as above. Same results,
+// same events, but the loop visits the few hundred interface bonds instead of scanning the whole
+// store every step. Throws std::logic_error for a list that is not increasing or out of range.
+std::size_t accumulate_interface_forces(Bonds& b, Particles& p, const InterfaceLaw& law,
+                                        const std::vector<std::int32_t>& members, std::int64_t step,
+                                        std::vector<InterfaceEvent>& events);
+// The interface bonds of the store, in increasing order. Families are set at creation and bonds
+// are never erased, so the list changes only when bonds are added.
+std::vector<std::int32_t> interface_bonds(const Bonds& b);
 
 // Σ over intact interface bonds of the damaged strain energy (1 − D) U_0 [J]. beam_strain_energy
 // (core/step.hpp) counts every intact bond undamaged.

@@ -36,6 +36,10 @@ struct InterfaceFamily {
     bool enabled = false;
     InterfaceLaw law{0.0, 0.0, 0.0, Softening::exponential, 0.0};
     std::vector<InterfaceEvent> events; // appended by each step, in bond order; the caller drains
+    // interface_bonds of the store, kept by step() (interface_members): built on first use and
+    // again whenever the number of bonds changes (bonds are only ever added, never erased)
+    std::vector<std::int32_t> members;
+    std::size_t members_of = 0; // the bond count `members` was built for (0: never built)
 };
 
 struct Model {

@@ -149,8 +149,8 @@ void compute_initial_forces(Model& m) {
     clear_forces(m.particles);
     accumulate_beam_forces(m.bonds, m.particles, m.interface.enabled);
     if (m.interface.enabled)
-        accumulate_interface_forces(m.bonds, m.particles, m.interface.law, m.step,
-                                    m.interface.events);
+        accumulate_interface_forces(m.bonds, m.particles, m.interface.law, interface_members(m),
+                                    m.step, m.interface.events);
     // dt = 0: no tangential spring or dashpot history advances
     if (m.contact.enabled) {
         accumulate_contact_forces(m.contact.list, m.particles, m.contact.law, 0.0);

@@ -33,6 +33,15 @@ double apply_damping(Particles& p, const Damping& d);
 // Stage 8: second half kick of the free DOFs.
 void kick(Particles& p, double dt);
 
+// The interface bonds of m.bonds (m.interface.members), rebuilt if the store grew since.
+inline const std::vector<std::int32_t>& interface_members(Model& m) {
+    if (m.interface.members_of != m.bonds.size()) {
+        m.interface.members = interface_bonds(m.bonds);
+        m.interface.members_of = m.bonds.size();
+    }
+    return m.interface.members;
+}
+
 inline void step(Model& m) {
     prescribe_boundary_velocities(m.boundaries, m.particles, m.time, m.dt);
     kick_and_drift(m.particles, m.dt);
@@ -43,8 +52,8 @@ inline void step(Model& m) {
     clear_forces(m.particles);
     accumulate_beam_forces(m.bonds, m.particles, m.interface.enabled);
     if (m.interface.enabled)
-        accumulate_interface_forces(m.bonds, m.particles, m.interface.law, m.step + 1,
-                                    m.interface.events);
+        accumulate_interface_forces(m.bonds, m.particles, m.interface.law, interface_members(m),
+                                    m.step + 1, m.interface.events);
     if (m.contact.enabled) {
         accumulate_contact_forces(m.contact.list, m.particles, m.contact.law, m.dt);
         accumulate_tool_forces(m.contact.tools, m.particles, m.contact.law, m.dt);

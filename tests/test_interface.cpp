@@ -7,11 +7,13 @@
 #include "core/bond_force.hpp"
 #include "core/bonding.hpp"
 #include "core/interface.hpp"
+#include "core/model.hpp"
 #include "core/step.hpp"
 #include "tests/test_seed.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -614,6 +616,97 @@ TEST(InterfaceFamilies, UndamagedInterfaceBondAddsTheBeamForcesExactly) {
         EXPECT_EQ(cdem::interface_strain_energy(pair.b, pair.p),
                   cdem::beam_strain_energy(pair.b, pair.p));
     }
+}
+
+// The loop over a member list (what step() uses, interface_bonds) is the loop over the whole
+// store: the same forces, damage, history, dissipation and events, bit for bit, as the openings
+// grow through onset, softening and break.
+TEST(InterfaceFamilies, TheMemberListGivesTheScanOfTheStoreBitForBit) {
+    cdem::test::Random rng(cdem::test::test_seed(20250604));
+    using cdem::Phase;
+    const double d = 2.0 * radius;
+    Particles p;
+    std::vector<cdem::Pair> pairs;
+    for (int k = 0; k < 60; ++k) {
+        const Phase a = k % 3 == 0 ? Phase::fibre : Phase::matrix;
+        const Phase c = k % 4 == 1 ? Phase::matrix : Phase::fibre;
+        p.add(0.0, 10.0 * d * k, radius, 1.0, 1.0, a);
+        p.add(d, 10.0 * d * k, radius, 1.0, 1.0, c);
+        pairs.push_back({2 * k, 2 * k + 1});
+    }
+    Bonds b;
+    cdem::add_beams(p, pairs, materials(), b);
+    b.state[7] = cdem::BondState::broken;
+    const std::vector<std::int32_t> members = cdem::interface_bonds(b);
+    ASSERT_GT(members.size(), 10u);
+    for (const auto k : members)
+        EXPECT_EQ(b.family[static_cast<std::size_t>(k)], cdem::BondFamily::interface);
+    EXPECT_TRUE(std::is_sorted(members.begin(), members.end()));
+    const InterfaceLaw law = weak_law(Softening::exponential);
+    const double onset = cdem::interface_curve(law, cdem::interface_stiffness(b, 2)).onset;
+    Particles ps = p, pm = p;
+    Bonds bs = b, bm = b;
+    std::vector<InterfaceEvent> es, em;
+    for (std::int64_t step = 1; step <= 40; ++step) {
+        for (std::size_t k = 1; k < p.size(); k += 2) {
+            const double grow = rng.uniform(0.0, 0.6) * onset, turn = rng.uniform(-1.0, 1.0);
+            for (Particles* q : {&ps, &pm}) {
+                q->x[k] += grow;
+                q->phi[k] += 1e-3 * turn;
+                q->fx[k] = q->fy[k] = q->torque[k] = 0.0;
+                q->fx[k - 1] = q->fy[k - 1] = q->torque[k - 1] = 0.0;
+            }
+        }
+        const std::size_t ns = cdem::accumulate_interface_forces(bs, ps, law, step, es);
+        const std::size_t nm = cdem::accumulate_interface_forces(bm, pm, law, members, step, em);
+        ASSERT_EQ(ns, nm) << "step " << step;
+        ASSERT_EQ(ps.fx, pm.fx);
+        ASSERT_EQ(ps.fy, pm.fy);
+        ASSERT_EQ(ps.torque, pm.torque);
+    }
+    ASSERT_EQ(es.size(), em.size());
+    std::size_t broken = 0;
+    for (std::size_t q = 0; q < es.size(); ++q) {
+        EXPECT_EQ(es[q].kind, em[q].kind);
+        EXPECT_EQ(es[q].bond, em[q].bond);
+        EXPECT_EQ(es[q].step, em[q].step);
+        EXPECT_EQ(es[q].damage, em[q].damage);
+        EXPECT_EQ(es[q].opening, em[q].opening);
+        EXPECT_EQ(es[q].released_energy, em[q].released_energy);
+        broken += es[q].kind == InterfaceEvent::Kind::broken;
+    }
+    EXPECT_GT(broken, 0u);
+    EXPECT_EQ(bs.state, bm.state);
+    EXPECT_EQ(bs.damage, bm.damage);
+    EXPECT_EQ(bs.kappa, bm.kappa);
+    EXPECT_EQ(bs.dissipated, bm.dissipated);
+    // a list that is not an increasing list of the store's bonds is refused
+    std::vector<InterfaceEvent> events;
+    EXPECT_THROW(cdem::accumulate_interface_forces(bm, pm, law, {3, 2}, 1, events),
+                 std::logic_error);
+    EXPECT_THROW(cdem::accumulate_interface_forces(
+                     bm, pm, law, {static_cast<std::int32_t>(b.size())}, 1, events),
+                 std::logic_error);
+    EXPECT_EQ(cdem::accumulate_interface_forces(bm, pm, law, {}, 1, events), 0u);
+}
+
+// step() keeps the member list of its store, and rebuilds it when bonds are added.
+TEST(InterfaceFamilies, StepKeepsTheMemberListOfItsStore) {
+    cdem::Model m;
+    Pair pair;
+    m.particles = pair.p;
+    m.bonds = pair.b;
+    m.interface.enabled = true;
+    m.interface.law = weak_law(Softening::exponential);
+    m.dt = 1e-12;
+    cdem::step(m);
+    EXPECT_EQ(m.interface.members, std::vector<std::int32_t>{0});
+    m.particles.add(4.0 * radius, 0.0, radius, 2700.0, 1.0, cdem::Phase::fibre);
+    cdem::add_beams(m.particles, {{1, 2}}, materials(), m.bonds);
+    m.particles.add(6.0 * radius, 0.0, radius, 3950.0, 1.0, cdem::Phase::matrix);
+    cdem::add_beams(m.particles, {{2, 3}}, materials(), m.bonds);
+    cdem::step(m);
+    EXPECT_EQ(m.interface.members, (std::vector<std::int32_t>{0, 2}));
 }
 
 // ---------------------------------------------------------------------------------------------
