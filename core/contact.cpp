@@ -1,6 +1,7 @@
 #include "contact.hpp"
 
 #include "bonding.hpp"
+#include "lanes.hpp"
 
 #include <algorithm>
 #include <bit>
@@ -214,10 +215,26 @@ bool update_contacts(Contacts& c, const Particles& p, const Bonds& b) {
                    c.intact_seen != count_intact(b);
     if (!rebuild) {
         // Largest displacement since the build, as a max reduction over all disks (no early exit:
-        // the loop stays branch-free and vectorisable).
-        double worst = 0.0;
+        // the loop stays branch-free). The compiler does not vectorise std::max (its NaN rule: a
+        // NaN never replaces the maximum), so four lanes (core/lanes.hpp) keep a maximum each with
+        // that rule; the maximum of a set does not depend on the order it is taken in, so it, hence
+        // the decision, is the scalar loop's.
+        using lanes::f64x2;
         const std::size_t n = p.size();
-        for (std::size_t k = 0; k < n; ++k) {
+        f64x2 worst_a = {0.0, 0.0}, worst_b = {0.0, 0.0};
+        auto squared = [&](std::size_t k) {
+            const f64x2 dx = lanes::load<f64x2>(&p.x[k]) - lanes::load<f64x2>(&c.ref_x[k]);
+            const f64x2 dy = lanes::load<f64x2>(&p.y[k]) - lanes::load<f64x2>(&c.ref_y[k]);
+            return dx * dx + dy * dy;
+        };
+        std::size_t k = 0;
+        for (; k + 4 <= n; k += 4) {
+            worst_a = lanes::max(worst_a, squared(k));
+            worst_b = lanes::max(worst_b, squared(k + 2));
+        }
+        const f64x2 lane_worst = lanes::max(worst_a, worst_b);
+        double worst = std::max(lane_worst[0], lane_worst[1]);
+        for (; k < n; ++k) {
             const double dx = p.x[k] - c.ref_x[k], dy = p.y[k] - c.ref_y[k];
             worst = std::max(worst, dx * dx + dy * dy);
         }

@@ -1,10 +1,18 @@
 #include "step.hpp"
 
+#include "beam_lanes.hpp"
 #include "bond_force.hpp"
+#include "lanes.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+
+// -Wpsabi (core/lanes.hpp): the four-lane templates below return 256-bit vectors, and are only
+// inlined into the target("avx2") functions.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wpsabi"
+#endif
 
 namespace cdem {
 
@@ -39,17 +47,227 @@ inline void half_kick(Particles& p, std::size_t k, double half_dt) {
         p.omega[k] += half_dt * p.torque[k] / p.inertia[k];
 }
 
-} // namespace
+// The per-disk stages run two or four disks per register (core/lanes.hpp) with the scalar code's
+// operations, so they give its bits; held DOFs are selected out rather than branched around.
+// Three divisions per disk and half kick make these loops division-bound: lanes share them.
+template <class V>
+struct Kicked {
+    V vx, vy, omega;
+};
+// half_kick of the disks k … k + width − 1.
+template <class V>
+inline Kicked<V> half_kick_lanes(const Particles& p, std::size_t k, double half_dt) {
+    auto load = [](const double* at) { return lanes::load<V>(at); };
+    const std::uint8_t* held = &p.held[k];
+    const V vx = load(&p.vx[k]), vy = load(&p.vy[k]), omega = load(&p.omega[k]);
+    const V mass = load(&p.mass[k]);
+    return {
+        lanes::select<V>(lanes::flagged<V>(held, dof::x), vx, vx + half_dt * load(&p.fx[k]) / mass),
+        lanes::select<V>(lanes::flagged<V>(held, dof::y), vy, vy + half_dt * load(&p.fy[k]) / mass),
+        lanes::select<V>(lanes::flagged<V>(held, dof::rotation), omega,
+                         omega + half_dt * load(&p.torque[k]) / load(&p.inertia[k]))};
+}
 
-void kick_and_drift(Particles& p, double dt) {
+template <class V>
+void kick_and_drift_lanes(Particles& p, double dt) {
+    constexpr std::size_t w = lanes::width<V>;
     const double h = 0.5 * dt;
     const std::size_t n = p.size();
-    for (std::size_t k = 0; k < n; ++k) {
+    std::size_t k = 0;
+    for (; k + w <= n; k += w) {
+        const Kicked<V> v = half_kick_lanes<V>(p, k, h);
+        lanes::store(&p.vx[k], v.vx);
+        lanes::store(&p.vy[k], v.vy);
+        lanes::store(&p.omega[k], v.omega);
+        lanes::store(&p.x[k], lanes::load<V>(&p.x[k]) + dt * v.vx);
+        lanes::store(&p.y[k], lanes::load<V>(&p.y[k]) + dt * v.vy);
+        lanes::store(&p.phi[k], lanes::load<V>(&p.phi[k]) + dt * v.omega);
+    }
+    for (; k < n; ++k) {
         half_kick(p, k, h);
         p.x[k] += dt * p.vx[k];
         p.y[k] += dt * p.vy[k];
         p.phi[k] += dt * p.omega[k];
     }
+}
+
+template <class V>
+void kick_lanes(Particles& p, double dt) {
+    constexpr std::size_t w = lanes::width<V>;
+    const double h = 0.5 * dt;
+    const std::size_t n = p.size();
+    std::size_t k = 0;
+    for (; k + w <= n; k += w) {
+        const Kicked<V> v = half_kick_lanes<V>(p, k, h);
+        lanes::store(&p.vx[k], v.vx);
+        lanes::store(&p.vy[k], v.vy);
+        lanes::store(&p.omega[k], v.omega);
+    }
+    for (; k < n; ++k)
+        half_kick(p, k, h);
+}
+
+// The loop over beams: blocks of bonds evaluated by beam_block (core/beam_lanes.hpp), then added in
+// bond order, so that every disk sums the same terms in the same order as a loop over
+// bond_response would.
+template <class V>
+void beam_forces_lanes(const Bonds& b, Particles& p, bool skip_interface) {
+    const std::size_t n = b.size();
+    auto carries = [&](std::size_t k) {
+        return b.state[k] == BondState::intact &&
+               !(skip_interface && b.family[k] == BondFamily::interface);
+    };
+    auto add = [&](std::size_t k, double fx, double fy, double torque_i, double torque_j) {
+        const std::int32_t i = b.i[k], j = b.j[k];
+        p.fx[i] += fx;
+        p.fy[i] += fy;
+        p.fx[j] -= fx;
+        p.fy[j] -= fy;
+        p.torque[i] += torque_i;
+        p.torque[j] += torque_j;
+    };
+    constexpr std::size_t w = BeamBlockOf<V>::size;
+    BeamBlockOf<V> r;
+    std::size_t k = 0;
+    for (; k + w <= n; k += w) {
+        // Every block is evaluated: testing first whether any of its bonds carries force costs
+        // more (a branch per bond) than the lanes of the few broken ones.
+        beam_block<false>(b, p, k, r);
+        for (std::size_t q = 0; q < w; ++q)
+            if (carries(k + q))
+                add(k + q, r.fx[q], r.fy[q], r.torque_i[q], r.torque_j[q]);
+    }
+    for (; k < n; ++k) {
+        if (!carries(k))
+            continue;
+        const BeamResponse rk = bond_response(b, p, k);
+        add(k, rk.fx, rk.fy, rk.torque_i, rk.torque_j);
+    }
+}
+
+// Σ (1 − D) U over intact bonds, in bond order, as a scalar loop sums it.
+template <class V>
+double strain_energy_lanes(const Bonds& b, const Particles& p) {
+    const std::size_t n = b.size();
+    constexpr std::size_t w = BeamBlockOf<V>::size;
+    BeamBlockOf<V> r;
+    double e = 0.0;
+    std::size_t k = 0;
+    for (; k + w <= n; k += w) {
+        beam_block<true>(b, p, k, r);
+        for (std::size_t q = 0; q < w; ++q)
+            if (b.state[k + q] == BondState::intact)
+                e += (1.0 - b.damage[k + q]) * r.energy[q];
+    }
+    for (; k < n; ++k)
+        if (b.state[k] == BondState::intact)
+            e += (1.0 - b.damage[k]) * bond_response(b, p, k).energy;
+    return e;
+}
+
+// Cundall's local damping: a force opposed to the velocity with magnitude α |F|. It removes
+// energy in proportion to the unbalanced force, so a body in steady motion is not slowed.
+// Written without branches: the sign of a velocity is random from disk to disk, and a branch on it
+// mispredicts about once per disk (it cost 14 % of a step).
+inline double local_damping_force(double force, double velocity, double alpha) {
+    const double sign = static_cast<double>((velocity > 0.0) - (velocity < 0.0));
+    return -alpha * std::abs(force) * sign;
+}
+// 1 for a free DOF, 0 for a held one.
+inline double free_dof(std::uint8_t held, std::uint8_t bit) {
+    return (held & bit) ? 0.0 : 1.0;
+}
+// The damping force of one DOF: free · (local − c m v).
+inline double damping_force(double force, double velocity, double mass, const Damping& d,
+                            std::uint8_t held, std::uint8_t bit) {
+    return free_dof(held, bit) *
+           (local_damping_force(force, velocity, d.local) - d.viscous * mass * velocity);
+}
+// The same for the lanes: sign(v) ∈ {−1, 0, 1} and the 0/1 factor of free DOFs by selection, the
+// rest as above.
+template <class V>
+inline V damping_force_lanes(V force, V velocity, V mass, const Damping& d,
+                             lanes::mask_of<V> held) {
+    const V one = V{} + 1.0, zero = V{};
+    const V sign =
+        lanes::select<V>(velocity > 0.0, one, lanes::select<V>(velocity < 0.0, -one, zero));
+    const V local = -d.local * lanes::abs(force) * sign;
+    return lanes::select<V>(held, zero, one) * (local - d.viscous * mass * velocity);
+}
+
+template <class V>
+double damping_lanes(Particles& p, const Damping& d) {
+    constexpr std::size_t w = lanes::width<V>;
+    auto load = [](const double* at) { return lanes::load<V>(at); };
+    const std::size_t n = p.size();
+    double power = 0.0;
+    std::size_t k = 0;
+    for (; k + w <= n; k += w) {
+        const std::uint8_t* held = &p.held[k];
+        const V vx = load(&p.vx[k]), vy = load(&p.vy[k]), omega = load(&p.omega[k]);
+        const V mass = load(&p.mass[k]);
+        const V fx =
+            damping_force_lanes<V>(load(&p.fx[k]), vx, mass, d, lanes::flagged<V>(held, dof::x));
+        const V fy =
+            damping_force_lanes<V>(load(&p.fy[k]), vy, mass, d, lanes::flagged<V>(held, dof::y));
+        const V mz = damping_force_lanes<V>(load(&p.torque[k]), omega, load(&p.inertia[k]), d,
+                                            lanes::flagged<V>(held, dof::rotation));
+        lanes::store(&p.fx[k], load(&p.fx[k]) + fx);
+        lanes::store(&p.fy[k], load(&p.fy[k]) + fy);
+        lanes::store(&p.torque[k], load(&p.torque[k]) + mz);
+        // the power in disk order, as the scalar loop sums it
+        const V work = fx * vx + fy * vy + mz * omega;
+        for (std::size_t q = 0; q < w; ++q)
+            power -= work[q];
+    }
+    for (; k < n; ++k) {
+        const std::uint8_t held = p.held[k];
+        const double fx = damping_force(p.fx[k], p.vx[k], p.mass[k], d, held, dof::x);
+        const double fy = damping_force(p.fy[k], p.vy[k], p.mass[k], d, held, dof::y);
+        const double mz =
+            damping_force(p.torque[k], p.omega[k], p.inertia[k], d, held, dof::rotation);
+        p.fx[k] += fx;
+        p.fy[k] += fy;
+        p.torque[k] += mz;
+        power -= fx * p.vx[k] + fy * p.vy[k] + mz * p.omega[k];
+    }
+    return power;
+}
+
+#if defined(CDEM_LANES_AVX2)
+// The four-lane instances, compiled for AVX2 (without FMA: -ffp-contract=off and no "fma" target)
+// and flattened so that the lane helpers are compiled with them; used where the CPU has AVX2.
+[[gnu::target("avx2"), gnu::flatten]] void kick_and_drift_avx2(Particles& p, double dt) {
+    kick_and_drift_lanes<lanes::f64x4>(p, dt);
+}
+[[gnu::target("avx2"), gnu::flatten]] void kick_avx2(Particles& p, double dt) {
+    kick_lanes<lanes::f64x4>(p, dt);
+}
+[[gnu::target("avx2"), gnu::flatten]] void beam_forces_avx2(const Bonds& b, Particles& p,
+                                                            bool skip_interface) {
+    beam_forces_lanes<lanes::f64x4>(b, p, skip_interface);
+}
+[[gnu::target("avx2"), gnu::flatten]] double strain_energy_avx2(const Bonds& b,
+                                                                const Particles& p) {
+    return strain_energy_lanes<lanes::f64x4>(b, p);
+}
+[[gnu::target("avx2"), gnu::flatten]] double damping_avx2(Particles& p, const Damping& d) {
+    return damping_lanes<lanes::f64x4>(p, d);
+}
+#endif
+
+bool four_lanes() {
+    return lanes::width_in_use() == 4;
+}
+
+} // namespace
+
+void kick_and_drift(Particles& p, double dt) {
+#if defined(CDEM_LANES_AVX2)
+    if (four_lanes())
+        return kick_and_drift_avx2(p, dt);
+#endif
+    kick_and_drift_lanes<lanes::f64x2>(p, dt);
 }
 
 void clear_forces(Particles& p) {
@@ -59,20 +277,11 @@ void clear_forces(Particles& p) {
 }
 
 void accumulate_beam_forces(const Bonds& b, Particles& p, bool skip_interface) {
-    const std::size_t n = b.size();
-    for (std::size_t k = 0; k < n; ++k) {
-        if (b.state[k] != BondState::intact ||
-            (skip_interface && b.family[k] == BondFamily::interface))
-            continue;
-        const std::int32_t i = b.i[k], j = b.j[k];
-        const BeamResponse r = bond_response(b, p, k);
-        p.fx[i] += r.fx;
-        p.fy[i] += r.fy;
-        p.fx[j] -= r.fx;
-        p.fy[j] -= r.fy;
-        p.torque[i] += r.torque_i;
-        p.torque[j] += r.torque_j;
-    }
+#if defined(CDEM_LANES_AVX2)
+    if (four_lanes())
+        return beam_forces_avx2(b, p, skip_interface);
+#endif
+    beam_forces_lanes<lanes::f64x2>(b, p, skip_interface);
 }
 
 void apply_point_loads(const std::vector<PointLoad>& loads, Particles& p) {
@@ -97,48 +306,22 @@ void measure_reactions(std::vector<BoundarySet>& sets, const Particles& p) {
     }
 }
 
-namespace {
-// Cundall's local damping: a force opposed to the velocity with magnitude α |F|. It removes
-// energy in proportion to the unbalanced force, so a body in steady motion is not slowed.
-// Written without branches: the sign of a velocity is random from disk to disk, and a branch on it
-// mispredicts about once per disk (it cost 14 % of a step).
-inline double local_damping_force(double force, double velocity, double alpha) {
-    const double sign = static_cast<double>((velocity > 0.0) - (velocity < 0.0));
-    return -alpha * std::abs(force) * sign;
-}
-// 1 for a free DOF, 0 for a held one.
-inline double free_dof(std::uint8_t held, std::uint8_t bit) {
-    return (held & bit) ? 0.0 : 1.0;
-}
-} // namespace
-
 double apply_damping(Particles& p, const Damping& d) {
     if (d.local == 0.0 && d.viscous == 0.0)
         return 0.0;
-    const std::size_t n = p.size();
-    double power = 0.0;
-    for (std::size_t k = 0; k < n; ++k) {
-        const std::uint8_t held = p.held[k];
-        const double fx = free_dof(held, dof::x) * (local_damping_force(p.fx[k], p.vx[k], d.local) -
-                                                    d.viscous * p.mass[k] * p.vx[k]);
-        const double fy = free_dof(held, dof::y) * (local_damping_force(p.fy[k], p.vy[k], d.local) -
-                                                    d.viscous * p.mass[k] * p.vy[k]);
-        const double mz =
-            free_dof(held, dof::rotation) * (local_damping_force(p.torque[k], p.omega[k], d.local) -
-                                             d.viscous * p.inertia[k] * p.omega[k]);
-        p.fx[k] += fx;
-        p.fy[k] += fy;
-        p.torque[k] += mz;
-        power -= fx * p.vx[k] + fy * p.vy[k] + mz * p.omega[k];
-    }
-    return power;
+#if defined(CDEM_LANES_AVX2)
+    if (four_lanes())
+        return damping_avx2(p, d);
+#endif
+    return damping_lanes<lanes::f64x2>(p, d);
 }
 
 void kick(Particles& p, double dt) {
-    const double h = 0.5 * dt;
-    const std::size_t n = p.size();
-    for (std::size_t k = 0; k < n; ++k)
-        half_kick(p, k, h);
+#if defined(CDEM_LANES_AVX2)
+    if (four_lanes())
+        return kick_avx2(p, dt);
+#endif
+    kick_lanes<lanes::f64x2>(p, dt);
 }
 
 void compute_initial_forces(Model& m) {
@@ -184,12 +367,12 @@ double kinetic_energy(const Particles& p) {
 }
 
 double beam_strain_energy(const Bonds& b, const Particles& p) {
-    double e = 0.0;
-    for (std::size_t k = 0; k < b.size(); ++k) {
-        if (b.state[k] == BondState::intact) // (1 − D): damaged interface bonds, MODEL.md §7
-            e += (1.0 - b.damage[k]) * bond_response(b, p, k).energy;
-    }
-    return e;
+    // (1 − D): damaged interface bonds, MODEL.md §7
+#if defined(CDEM_LANES_AVX2)
+    if (four_lanes())
+        return strain_energy_avx2(b, p);
+#endif
+    return strain_energy_lanes<lanes::f64x2>(b, p);
 }
 
 } // namespace cdem

@@ -21,6 +21,9 @@ void kick_and_drift(Particles& p, double dt);
 void clear_forces(Particles& p);
 // Stage 4: the one loop over beams (MODEL.md §3). Broken bonds carry no force; with
 // skip_interface the interface family is left to its own loop (accumulate_interface_forces).
+// Bonds are evaluated in SIMD lanes (beam_block, core/beam_lanes.hpp) and added in bond order: the
+// bits of a loop over bond_response. The per-disk stages (2, 7, 8) and beam_strain_energy run in
+// lanes too, with the same bits as their scalar loops, at the width core/lanes.hpp chooses.
 void accumulate_beam_forces(const Bonds& b, Particles& p, bool skip_interface = false);
 // Stage 5.
 void apply_point_loads(const std::vector<PointLoad>& loads, Particles& p);

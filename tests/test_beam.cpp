@@ -1,10 +1,15 @@
 // The cohesive beam law cdem::beam_response (MODEL.md §3) tested as a pure function: its forces
 // are the exact gradient of its energy, it is objective (rigid motions carry no strain, up to ±π),
 // it balances linear and angular momentum, it does not depend on which end is called i, and it
-// reproduces the closed forms of MODEL.md §3 on hand-made geometries.
+// reproduces the closed forms of MODEL.md §3 on hand-made geometries. beam_block, the same law for
+// blocks of bonds in SIMD lanes (core/beam_lanes.hpp), gives its bits.
 #include "core/beam.hpp"
+#include "core/beam_lanes.hpp"
+#include "core/bond_force.hpp"
 #include "core/bonding.hpp"
 #include "core/bonds.hpp"
+#include "core/lanes.hpp"
+#include "core/lattice.hpp"
 #include "core/particles.hpp"
 #include "core/step.hpp"
 #include "tests/test_seed.hpp"
@@ -13,11 +18,17 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <numbers>
 #include <vector>
+
+// -Wpsabi: see core/lanes.hpp (four-lane blocks are only evaluated in target("avx2") code here).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wpsabi"
+#endif
 
 namespace {
 
@@ -528,6 +539,129 @@ TEST(BeamChordAngle, AgreesWithAtan2EverywhereAndAcrossTheFastPathThreshold) {
                            std::nextafter(threshold, 1.0), 0.5 * pi, pi, -0.5 * pi})
         check(a);
     std::cout << "largest relative difference from atan2: " << worst << "\n";
+}
+
+// ---------------------------------------------------------------------------------------------
+// beam_block (core/beam_lanes.hpp): bond_response two bonds per register, bit for bit
+
+// A bonded lattice moved away from its rest state in every way the lanes must hand back to
+// bond_response, beside the small strains they take themselves: disks turned by several turns
+// (wrap_angle moves φ − φ0), pairs whose chord turned beyond the series' 1/64 (atan2), end
+// rotations near ±π, a disk at NaN, broken bonds.
+struct Store {
+    cdem::Particles p;
+    cdem::Bonds b;
+};
+Store perturbed_lattice(Random& rng) {
+    Store s;
+    s.p = cdem::triangular_lattice({12, 9, 1e-3, 2500.0, 1e-3});
+    cdem::add_beams(s.p, cdem::close_pairs(s.p, 1e-9), {370e9, 0.8}, s.b);
+    for (std::size_t k = 0; k < s.p.size(); ++k) {
+        const double r = s.p.radius[k];
+        double shift = 1e-4, turn = 1e-4; // most disks: small strains, the lanes' own case
+        if (k % 7 == 3)
+            shift = 0.3; // chords turn by up to ~0.3 rad: chord_angle's atan2 branch
+        if (k % 11 == 5)
+            turn = 10.0; // several turns: wrap_angle moves its argument
+        s.p.x[k] += rng.uniform(-shift, shift) * r;
+        s.p.y[k] += rng.uniform(-shift, shift) * r;
+        s.p.phi[k] += rng.uniform(-turn, turn);
+    }
+    s.p.phi[17] = s.p.phi[17] + pi - 1e-9; // end rotations next to the cut at ±π
+    s.p.phi[40] = s.p.phi[40] - pi + 1e-9;
+    s.p.x[60] = std::numeric_limits<double>::quiet_NaN();
+    for (std::size_t k = 0; k < s.b.size(); k += 13)
+        s.b.state[k] = cdem::BondState::broken;
+    return s;
+}
+
+bool same_bits(double a, double b) {
+    return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
+
+#if defined(CDEM_LANES_AVX2)
+// beam_block with four lanes belongs in AVX2 code, as in core/step.cpp.
+[[gnu::target("avx2"), gnu::flatten]] void
+four_lane_block(const cdem::Bonds& b, const cdem::Particles& p, std::size_t first, bool energy,
+                cdem::BeamBlockOf<cdem::lanes::f64x4>& out) {
+    if (energy)
+        cdem::beam_block<true>(b, p, first, out);
+    else
+        cdem::beam_block<false>(b, p, first, out);
+}
+#endif
+
+// Every start, aligned or not, so that each bond sits in every lane; with and without the energy.
+template <class Block, class Evaluate>
+void expect_bond_response(const Store& s, Evaluate evaluate, const char* what) {
+    const std::size_t n = s.b.size(), w = Block::size;
+    ASSERT_GT(n, 4 * w);
+    std::size_t compared = 0, atan2_path = 0, wrapped = 0;
+    for (std::size_t first = 0; first + w <= n; ++first) {
+        Block with_energy, without;
+        evaluate(first, true, with_energy);
+        evaluate(first, false, without);
+        for (std::size_t q = 0; q < w; ++q) {
+            const std::size_t k = first + q;
+            if (s.b.state[k] != cdem::BondState::intact)
+                continue;
+            const cdem::BeamResponse r = cdem::bond_response(s.b, s.p, k);
+            for (const Block* out : {&with_energy, &without}) {
+                ASSERT_TRUE(same_bits(out->fx[q], r.fx))
+                    << what << ", bond " << k << ": " << out->fx[q] << " vs " << r.fx;
+                ASSERT_TRUE(same_bits(out->fy[q], r.fy)) << what << ", bond " << k;
+                ASSERT_TRUE(same_bits(out->torque_i[q], r.torque_i)) << what << ", bond " << k;
+                ASSERT_TRUE(same_bits(out->torque_j[q], r.torque_j)) << what << ", bond " << k;
+            }
+            ASSERT_TRUE(same_bits(with_energy.energy[q], r.energy)) << what << ", bond " << k;
+            ++compared;
+            if (q == 0) { // classify each bond once
+                const std::int32_t i = s.b.i[k], j = s.b.j[k];
+                const double dx = s.p.x[j] - s.p.x[i], dy = s.p.y[j] - s.p.y[i];
+                const double l = std::hypot(dx, dy);
+                const double cross = (s.b.dir0_x[k] * dy - s.b.dir0_y[k] * dx) / l;
+                atan2_path += std::abs(cross) > 1.0 / 64.0;
+                wrapped += std::abs(s.p.phi[i] - s.b.phi_i0[k]) > pi ||
+                           std::abs(s.p.phi[j] - s.b.phi_j0[k]) > pi;
+            }
+        }
+    }
+    std::cout << what << ": " << compared << " lanes compared; bonds on the atan2 path "
+              << atan2_path << ", with a wrapped rotation " << wrapped << "\n";
+    EXPECT_GT(atan2_path, 10u);
+    EXPECT_GT(wrapped, 10u);
+}
+
+TEST(BeamBlock, TwoLanesAreBondResponseBitForBitOnEveryIntactBond) {
+    Random rng(cdem::test::test_seed(20250601));
+    const Store s = perturbed_lattice(rng);
+    expect_bond_response<cdem::BeamBlock>(
+        s,
+        [&](std::size_t first, bool energy, cdem::BeamBlock& out) {
+            if (energy)
+                cdem::beam_block<true>(s.b, s.p, first, out);
+            else
+                cdem::beam_block<false>(s.b, s.p, first, out);
+        },
+        "two lanes");
+}
+
+TEST(BeamBlock, FourLanesAreBondResponseBitForBitOnEveryIntactBond) {
+#if defined(CDEM_LANES_AVX2)
+    if (!cdem::lanes::avx2_available())
+        GTEST_SKIP() << "this CPU has no AVX2";
+    Random rng(cdem::test::test_seed(20250601));
+    const Store s = perturbed_lattice(rng);
+    using Block = cdem::BeamBlockOf<cdem::lanes::f64x4>;
+    expect_bond_response<Block>(
+        s,
+        [&](std::size_t first, bool energy, Block& out) {
+            four_lane_block(s.b, s.p, first, energy, out);
+        },
+        "four lanes");
+#else
+    GTEST_SKIP() << "no four-lane path in this build";
+#endif
 }
 
 } // namespace

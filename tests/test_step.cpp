@@ -2,8 +2,11 @@
 // kicks and drift respect held DOFs, damping is Cundall's local law plus global viscous damping,
 // reactions are minus the summed force of a set, held sets follow their prescribed motion
 // exactly, the time step is the documented bound, and the undamped scheme conserves energy.
+#include "core/beam_lanes.hpp"
+#include "core/bond_force.hpp"
 #include "core/bonding.hpp"
 #include "core/boundary.hpp"
+#include "core/lanes.hpp"
 #include "core/lattice.hpp"
 #include "core/model.hpp"
 #include "core/step.hpp"
@@ -12,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -175,6 +179,177 @@ TEST(StepForces, KineticEnergyCountsTranslationAndRotation) {
     p.vy[0] = 4.0;
     p.omega[0] = 2.0;
     EXPECT_DOUBLE_EQ(cdem::kinetic_energy(p), 0.5 * 25.0 + 0.5 * 0.5 * 4.0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The stages run two bonds or two disks per register (core/lanes.hpp, core/beam_lanes.hpp): they
+// must give the bits of the scalar loops they replaced, which are written out here.
+
+// The lane widths this machine runs: 2, and 4 where the CPU has AVX2 (core/lanes.hpp).
+std::vector<int> lane_widths() {
+    std::vector<int> out{2};
+    if (cdem::lanes::avx2_available())
+        out.push_back(4);
+    return out;
+}
+// Forces a lane width for one scope.
+struct LaneWidth {
+    explicit LaneWidth(int w) { cdem::lanes::set_width(w); }
+    ~LaneWidth() { cdem::lanes::set_width(0); }
+    LaneWidth(const LaneWidth&) = delete;
+    LaneWidth& operator=(const LaneWidth&) = delete;
+};
+
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+    if (a.size() != b.size())
+        return false;
+    for (std::size_t k = 0; k < a.size(); ++k)
+        if (std::bit_cast<std::uint64_t>(a[k]) != std::bit_cast<std::uint64_t>(b[k]))
+            return false;
+    return true;
+}
+
+// A perturbed bonded lattice with every kind of bond the loops meet: small strains, chords turned
+// past the series, disks turned by several turns, interface and broken bonds; a bond count that
+// is not a multiple of the block, so that the loops' scalar tails run too.
+struct Store {
+    Particles p;
+    cdem::Bonds b;
+};
+Store loaded_lattice(Random& rng) {
+    Store s;
+    s.p = cdem::triangular_lattice({11, 9, 1e-3, 2500.0, 1e-3});
+    cdem::add_beams(s.p, cdem::close_pairs(s.p, 1e-9), {370e9, 0.8}, s.b);
+    for (std::size_t k = 0; k < s.p.size(); ++k) {
+        const double r = s.p.radius[k];
+        const double shift = k % 7 == 3 ? 0.3 : 1e-4, turn = k % 11 == 5 ? 10.0 : 1e-4;
+        s.p.x[k] += rng.uniform(-shift, shift) * r;
+        s.p.y[k] += rng.uniform(-shift, shift) * r;
+        s.p.phi[k] += rng.uniform(-turn, turn);
+    }
+    for (std::size_t k = 0; k < s.b.size(); ++k) {
+        if (k % 13 == 0)
+            s.b.state[k] = cdem::BondState::broken;
+        if (k % 5 == 1) {
+            s.b.family[k] = cdem::BondFamily::interface;
+            s.b.damage[k] = rng.uniform(0.0, 0.5);
+        }
+    }
+    return s;
+}
+
+TEST(StepLanes, BeamForcesAndStrainEnergyAreTheScalarLoopsBitForBit) {
+    Random rng(cdem::test::test_seed(20250602));
+    const Store s = loaded_lattice(rng);
+    ASSERT_NE(s.b.size() % cdem::BeamBlock::size, 0u);
+    for (const int width : lane_widths())
+        for (const bool skip_interface : {false, true}) {
+            const LaneWidth use(width);
+            ASSERT_EQ(cdem::lanes::width_in_use(), width);
+            Particles lanes = s.p, scalar = s.p;
+            cdem::clear_forces(lanes);
+            cdem::clear_forces(scalar);
+            cdem::accumulate_beam_forces(s.b, lanes, skip_interface);
+            for (std::size_t k = 0; k < s.b.size(); ++k) {
+                if (s.b.state[k] != cdem::BondState::intact ||
+                    (skip_interface && s.b.family[k] == cdem::BondFamily::interface))
+                    continue;
+                const std::int32_t i = s.b.i[k], j = s.b.j[k];
+                const cdem::BeamResponse r = cdem::bond_response(s.b, scalar, k);
+                scalar.fx[i] += r.fx;
+                scalar.fy[i] += r.fy;
+                scalar.fx[j] -= r.fx;
+                scalar.fy[j] -= r.fy;
+                scalar.torque[i] += r.torque_i;
+                scalar.torque[j] += r.torque_j;
+            }
+            EXPECT_TRUE(same_bits(lanes.fx, scalar.fx)) << width << " lanes, " << skip_interface;
+            EXPECT_TRUE(same_bits(lanes.fy, scalar.fy)) << width << " lanes, " << skip_interface;
+            EXPECT_TRUE(same_bits(lanes.torque, scalar.torque))
+                << width << " lanes, " << skip_interface;
+        }
+    double energy = 0.0;
+    for (std::size_t k = 0; k < s.b.size(); ++k)
+        if (s.b.state[k] == cdem::BondState::intact)
+            energy += (1.0 - s.b.damage[k]) * cdem::bond_response(s.b, s.p, k).energy;
+    for (const int width : lane_widths()) {
+        const LaneWidth use(width);
+        EXPECT_EQ(std::bit_cast<std::uint64_t>(cdem::beam_strain_energy(s.b, s.p)),
+                  std::bit_cast<std::uint64_t>(energy))
+            << width << " lanes";
+    }
+}
+
+// The per-disk stages on an odd number of disks, with values over many orders of magnitude (so
+// that any change in the order of the power's sum shows) and velocities of +0, −0 and NaN.
+TEST(StepLanes, KicksDriftAndDampingAreTheScalarLoopsBitForBit) {
+    Random rng(cdem::test::test_seed(20250603));
+    Particles before = random_particles(rng, 1001);
+    for (std::size_t k = 0; k < before.size(); ++k) {
+        before.vx[k] *= std::exp(rng.uniform(-10.0, 10.0));
+        before.fy[k] *= std::exp(rng.uniform(-10.0, 10.0));
+        before.torque[k] *= std::exp(rng.uniform(-10.0, 10.0));
+    }
+    before.vx[3] = 0.0;
+    before.vy[4] = -0.0;
+    before.omega[5] = -0.0;
+    before.fx[6] = -0.0;
+    before.vx[9] = std::numeric_limits<double>::quiet_NaN();
+    const double dt = 0.01, h = 0.5 * dt;
+    auto kicked = [&](double v, double f, double m, std::uint8_t held, std::uint8_t bit) {
+        return (held & bit) ? v : v + h * f / m;
+    };
+    for (const int width : lane_widths()) {
+        const LaneWidth use(width);
+        Particles p = before, q = before;
+        cdem::kick_and_drift(p, dt);
+        for (std::size_t k = 0; k < q.size(); ++k) {
+            q.vx[k] = kicked(q.vx[k], q.fx[k], q.mass[k], q.held[k], dof::x);
+            q.vy[k] = kicked(q.vy[k], q.fy[k], q.mass[k], q.held[k], dof::y);
+            q.omega[k] = kicked(q.omega[k], q.torque[k], q.inertia[k], q.held[k], dof::rotation);
+            q.x[k] += dt * q.vx[k];
+            q.y[k] += dt * q.vy[k];
+            q.phi[k] += dt * q.omega[k];
+        }
+        for (auto field : {&Particles::x, &Particles::y, &Particles::phi, &Particles::vx,
+                           &Particles::vy, &Particles::omega})
+            EXPECT_TRUE(same_bits(p.*field, q.*field)) << width << " lanes";
+        cdem::kick(p, dt);
+        for (std::size_t k = 0; k < q.size(); ++k) {
+            q.vx[k] = kicked(q.vx[k], q.fx[k], q.mass[k], q.held[k], dof::x);
+            q.vy[k] = kicked(q.vy[k], q.fy[k], q.mass[k], q.held[k], dof::y);
+            q.omega[k] = kicked(q.omega[k], q.torque[k], q.inertia[k], q.held[k], dof::rotation);
+        }
+        for (auto field : {&Particles::vx, &Particles::vy, &Particles::omega})
+            EXPECT_TRUE(same_bits(p.*field, q.*field)) << width << " lanes";
+    }
+    before.vx[9] = 1.0; // a NaN would make the power NaN, whatever the order of its sum
+    for (const int width : lane_widths())
+        for (const cdem::Damping d : {cdem::Damping{0.7, 0.0}, cdem::Damping{0.3, 2.5}}) {
+            const LaneWidth use(width);
+            Particles p = before, q = before;
+            const double power = cdem::apply_damping(p, d);
+            double reference = 0.0;
+            auto damping = [&](double f, double v, double m, std::uint8_t held, std::uint8_t bit) {
+                const double sign = static_cast<double>((v > 0.0) - (v < 0.0));
+                return ((held & bit) ? 0.0 : 1.0) *
+                       (-d.local * std::abs(f) * sign - d.viscous * m * v);
+            };
+            for (std::size_t k = 0; k < q.size(); ++k) {
+                const double fx = damping(q.fx[k], q.vx[k], q.mass[k], q.held[k], dof::x);
+                const double fy = damping(q.fy[k], q.vy[k], q.mass[k], q.held[k], dof::y);
+                const double mz =
+                    damping(q.torque[k], q.omega[k], q.inertia[k], q.held[k], dof::rotation);
+                q.fx[k] += fx;
+                q.fy[k] += fy;
+                q.torque[k] += mz;
+                reference -= fx * q.vx[k] + fy * q.vy[k] + mz * q.omega[k];
+            }
+            for (auto field : {&Particles::fx, &Particles::fy, &Particles::torque})
+                EXPECT_TRUE(same_bits(p.*field, q.*field)) << width << " lanes, " << d.local;
+            EXPECT_TRUE(same_bits({power}, {reference}))
+                << width << " lanes: " << power << " vs " << reference;
+        }
 }
 
 // ---------------------------------------------------------------------------------------------

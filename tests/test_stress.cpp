@@ -1,9 +1,11 @@
 // Particle stresses (core/stress.cpp, MODEL.md §6) on configurations whose answer is known: a
 // stretched pair, rigid motions, a lattice under uniform strain (the closed-form lattice moduli,
 // with either volume convention), the sum rule Σ V_i σ_i whatever the convention, and the
-// discrete virial theorem on a relaxed tension test.
+// discrete virial theorem on a relaxed tension test. The loop runs blocks of bonds in SIMD lanes
+// (core/beam_lanes.hpp): its sums are those of the plain loop over bond_virial, bit for bit.
 #include "config/keys.hpp"
 #include "core/bonding.hpp"
+#include "core/lanes.hpp"
 #include "core/lattice.hpp"
 #include "core/stress.hpp"
 #include "core/uniaxial_tension.hpp"
@@ -12,8 +14,11 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
+#include <vector>
 
 namespace {
 
@@ -178,6 +183,65 @@ TEST(ParticleStress, VolumeAverageEqualsTheMacroStressTimesTheVolume) {
     const auto total = cdem::volume_weighted_sum(r.stresses);
     EXPECT_NEAR(total.yy / total.xx, 0.0, 1e-3);
     EXPECT_NEAR(total.xy / total.xx, 0.0, 1e-3);
+}
+
+// A loaded packing with every kind of bond the loops meet: damaged interface bonds, broken bonds,
+// disks turned by several turns (bond_response's wrapped branch).
+cdem::Specimen varied_packing() {
+    cdem::Specimen sp = cdem::test::loaded_packing(800, 32);
+    auto& b = sp.bonds;
+    for (std::size_t k = 0; k < b.size(); ++k) {
+        if (k % 17 == 0)
+            b.state[k] = cdem::BondState::broken;
+        if (k % 7 == 2) {
+            b.family[k] = cdem::BondFamily::interface;
+            b.damage[k] = 0.01 * static_cast<double>(k % 50);
+        }
+    }
+    for (std::size_t k = 0; k < sp.particles.size(); k += 29)
+        sp.particles.phi[k] += 4.0 * std::numbers::pi;
+    return sp;
+}
+
+bool same_bits(double a, double b) {
+    return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
+
+std::vector<int> lane_widths() {
+    std::vector<int> out{2};
+    if (cdem::lanes::avx2_available())
+        out.push_back(4);
+    return out;
+}
+
+TEST(ParticleStressLanes, AreTheLoopOverBondVirialsBitForBitAtEveryLaneWidth) {
+    const cdem::Specimen sp = varied_packing();
+    const auto& p = sp.particles;
+    const auto& b = sp.bonds;
+    const auto areas = cdem::particle_areas(p, cdem::ParticleVolume::compacity, sp.box);
+    // the plain loop of the first particle_stresses
+    std::vector<double> xx(p.size(), 0.0), xy(p.size(), 0.0), yy(p.size(), 0.0);
+    for (std::size_t k = 0; k < b.size(); ++k) {
+        if (b.state[k] != cdem::BondState::intact)
+            continue;
+        const cdem::Tensor2 v = cdem::bond_virial(b, p, k);
+        for (const std::int32_t d : {b.i[k], b.j[k]}) {
+            const double w = 0.5 / (areas[d] * thickness);
+            xx[d] += w * v.xx;
+            xy[d] += w * v.xy;
+            yy[d] += w * v.yy;
+        }
+    }
+    for (const int width : lane_widths()) {
+        cdem::lanes::set_width(width);
+        const auto s = cdem::particle_stresses(p, b, thickness, areas);
+        cdem::lanes::set_width(0);
+        for (std::size_t k = 0; k < p.size(); ++k) {
+            ASSERT_TRUE(same_bits(s.xx[k], xx[k])) << width << " lanes, disk " << k;
+            ASSERT_TRUE(same_bits(s.xy[k], xy[k])) << width << " lanes, disk " << k;
+            ASSERT_TRUE(same_bits(s.yy[k], yy[k])) << width << " lanes, disk " << k;
+        }
+    }
 }
 
 } // namespace
