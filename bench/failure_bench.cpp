@@ -13,17 +13,22 @@
 //   BM_FailureIntegration    boundary velocities, kick and drift, reactions, damping, second kick
 //   BM_RdefCheck             the RDEF snapshot as run_to_failure takes it every
 //                            failure.check_every steps: particle_areas, particle_stresses,
-//                            rdef_failures (failure.check_every = 10: a tenth of it per step)
+//                            rdef_failures (failure.check_every = 10: a tenth of it per step;
+//                            run_to_failure also adds the contacts' stresses, a loop over the
+//                            contact list costing at most BM_FailureContactForces)
+//   BM_RdefCheckFixedAreas   the same with the areas computed once (compacity convention)
 //   BM_EnergySample          the energies run_to_failure books every loading.record_every = 50
 //                            steps: beam_strain_energy, interface_dissipated_energy, K
 // Each benchmark takes a copy of the cached fixture, so they all start from the same state.
-// Argument `cracked`: 0 is the specimen loaded to 1/50 of the run's final displacement, intact;
+// Arguments: `lanes`, the width of the vectorised loops (2, or 4 with AVX2: core/lanes.hpp), and
+// `cracked`: 0 is the specimen loaded to 1/50 of the run's final displacement, intact;
 // 1 is the same with a crack across it: every matrix disk within 1 R̄ of the vertical line through
 // the fibre's centre failed (bonds broken as RDEF breaks them), then 500 more steps, so that the
 // contact list holds crack faces.
 #include "config/load.hpp"
 #include "core/contact.hpp"
 #include "core/interface.hpp"
+#include "core/lanes.hpp"
 #include "core/rdef.hpp"
 #include "core/specimen.hpp"
 #include "core/step.hpp"
@@ -134,6 +139,18 @@ const Fixture& fixture(bool cracked) {
     return *slot;
 }
 
+// The lane width of the vectorised loops (core/lanes.hpp), argument `lanes`: 2, or 4 where the CPU
+// has AVX2. The results are the same bits either way; only the time differs.
+bool use_lane_width(benchmark::State& state) {
+    const auto width = static_cast<int>(state.range(1));
+    if (width == 4 && !cdem::lanes::avx2_available()) {
+        state.SkipWithError("four lanes need AVX2");
+        return false;
+    }
+    cdem::lanes::set_width(width);
+    return true;
+}
+
 // ns per bond-step as the app reports it (all bonds, broken ones included) and per disk-step;
 // inverted iteration-invariant rates of items · 1e-9 (bench/README.md).
 void report(benchmark::State& state, const Model& m) {
@@ -154,6 +171,8 @@ void report(benchmark::State& state, const Model& m) {
 }
 
 void BM_FailureStep(benchmark::State& state) {
+    if (!use_lane_width(state))
+        return;
     Model m = fixture(state.range(0) != 0).model;
     for (auto _ : state) {
         cdem::step(m);
@@ -165,6 +184,8 @@ void BM_FailureStep(benchmark::State& state) {
 }
 
 void BM_FailureBeams(benchmark::State& state) {
+    if (!use_lane_width(state))
+        return;
     Model m = fixture(state.range(0) != 0).model;
     for (auto _ : state) {
         cdem::clear_forces(m.particles);
@@ -176,10 +197,12 @@ void BM_FailureBeams(benchmark::State& state) {
 }
 
 void BM_FailureInterface(benchmark::State& state) {
+    if (!use_lane_width(state))
+        return;
     Model m = fixture(state.range(0) != 0).model;
     for (auto _ : state) {
-        cdem::accumulate_interface_forces(m.bonds, m.particles, m.interface.law, m.step,
-                                          m.interface.events);
+        cdem::accumulate_interface_forces(m.bonds, m.particles, m.interface.law,
+                                          cdem::interface_members(m), m.step, m.interface.events);
         m.interface.events.clear();
         benchmark::DoNotOptimize(m.particles.fx.data());
         benchmark::ClobberMemory();
@@ -188,6 +211,8 @@ void BM_FailureInterface(benchmark::State& state) {
 }
 
 void BM_FailureContactCheck(benchmark::State& state) {
+    if (!use_lane_width(state))
+        return;
     Model m = fixture(state.range(0) != 0).model;
     cdem::update_contacts(m.contact.list, m.particles, m.bonds);
     for (auto _ : state) {
@@ -198,6 +223,8 @@ void BM_FailureContactCheck(benchmark::State& state) {
 }
 
 void BM_FailureContactRebuild(benchmark::State& state) {
+    if (!use_lane_width(state))
+        return;
     Model m = fixture(state.range(0) != 0).model;
     for (auto _ : state) {
         cdem::build_contacts(m.contact.list, m.particles, m.bonds);
@@ -208,6 +235,8 @@ void BM_FailureContactRebuild(benchmark::State& state) {
 }
 
 void BM_FailureContactForces(benchmark::State& state) {
+    if (!use_lane_width(state))
+        return;
     Model m = fixture(state.range(0) != 0).model;
     for (auto _ : state) {
         cdem::accumulate_contact_forces(m.contact.list, m.particles, m.contact.law, m.dt);
@@ -220,6 +249,8 @@ void BM_FailureContactForces(benchmark::State& state) {
 // The per-disk stages of step(): they move the disks by v Δt per iteration, far below anything
 // that changes the work done.
 void BM_FailureIntegration(benchmark::State& state) {
+    if (!use_lane_width(state))
+        return;
     Model m = fixture(state.range(0) != 0).model;
     for (auto _ : state) {
         cdem::prescribe_boundary_velocities(m.boundaries, m.particles, m.time, m.dt);
@@ -234,6 +265,8 @@ void BM_FailureIntegration(benchmark::State& state) {
 }
 
 void BM_RdefCheck(benchmark::State& state) {
+    if (!use_lane_width(state))
+        return;
     const Fixture& f = fixture(state.range(0) != 0);
     const Model& m = f.model;
     const double thickness = f.settings.specimen.thickness;
@@ -249,7 +282,30 @@ void BM_RdefCheck(benchmark::State& state) {
     report(state, m);
 }
 
+// The check with the areas computed once outside the loop, as a run can for the compacity
+// convention (radii and region only; the Voronoi cells move and are redone at every check).
+void BM_RdefCheckFixedAreas(benchmark::State& state) {
+    if (!use_lane_width(state))
+        return;
+    const Fixture& f = fixture(state.range(0) != 0);
+    const Model& m = f.model;
+    const double thickness = f.settings.specimen.thickness;
+    const std::vector<double> areas =
+        cdem::particle_areas(m.particles, f.convention, f.region, f.hole_area);
+    for (auto _ : state) {
+        const cdem::ParticleStresses stresses =
+            cdem::particle_stresses(m.particles, m.bonds, thickness, areas);
+        const auto failures =
+            cdem::rdef_failures(m.particles, stresses, f.settings.matrix.strength, f.eligible);
+        benchmark::DoNotOptimize(failures.data());
+        benchmark::ClobberMemory();
+    }
+    report(state, m);
+}
+
 void BM_EnergySample(benchmark::State& state) {
+    if (!use_lane_width(state))
+        return;
     const Model& m = fixture(state.range(0) != 0).model;
     for (auto _ : state) {
         double e = cdem::beam_strain_energy(m.bonds, m.particles);
@@ -261,8 +317,10 @@ void BM_EnergySample(benchmark::State& state) {
 }
 
 void states(benchmark::internal::Benchmark* b) {
-    b->ArgNames({"cracked"});
-    b->Arg(0)->Arg(1);
+    b->ArgNames({"cracked", "lanes"});
+    for (const std::int64_t lanes : {2, 4})
+        for (const std::int64_t cracked : {0, 1})
+            b->Args({cracked, lanes});
     b->UseRealTime()->Unit(benchmark::kMicrosecond);
 }
 
@@ -274,6 +332,7 @@ BENCHMARK(BM_FailureContactRebuild)->Apply(states);
 BENCHMARK(BM_FailureContactForces)->Apply(states);
 BENCHMARK(BM_FailureIntegration)->Apply(states);
 BENCHMARK(BM_RdefCheck)->Apply(states);
+BENCHMARK(BM_RdefCheckFixedAreas)->Apply(states);
 BENCHMARK(BM_EnergySample)->Apply(states);
 
 } // namespace
