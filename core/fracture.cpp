@@ -276,6 +276,18 @@ FractureResult run_to_failure(const RunSettings& s, Specimen specimen, const Pro
         eligible[k] = p.phase[k] == Phase::matrix && p.held[k] == 0;
     const ParticleVolume convention = particle_volume(s.stress.particle_volume);
     const Box region{box.xmin, box.ymin, box.xmax, box.ymax};
+    // Ω_i of the RDEF checks. The compacity areas depend on the radii and the region only, so
+    // they are computed once; the radical cells move with the disks and are redone at each check.
+    const std::vector<double> fixed_areas = convention == ParticleVolume::compacity
+                                                ? particle_areas(p, convention, region, hole_area)
+                                                : std::vector<double>{};
+    std::vector<double> moving_areas;
+    auto check_areas = [&]() -> const std::vector<double>& {
+        if (convention == ParticleVolume::compacity)
+            return fixed_areas;
+        moving_areas = particle_areas(p, convention, region, hole_area);
+        return moving_areas;
+    };
 
     FractureReport& r = out.report;
     r = {};
@@ -396,8 +408,8 @@ FractureResult run_to_failure(const RunSettings& s, Specimen specimen, const Pro
         m.interface.events.clear();
         if (m.step % s.failure.check_every == 0 && s.matrix.strength > 0.0) {
             // RDEF on one snapshot (MODEL.md §7), disks in index order.
-            ParticleStresses stresses = particle_stresses(
-                p, m.bonds, s.specimen.thickness, particle_areas(p, convention, region, hole_area));
+            ParticleStresses stresses =
+                particle_stresses(p, m.bonds, s.specimen.thickness, check_areas());
             add_contact_stresses(stresses, p, m.contact.list);
             const auto failures = rdef_failures(p, stresses, s.matrix.strength, eligible);
             if (!failures.empty()) {
