@@ -22,7 +22,11 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+// Optimised builds only: at -O0 (the sanitizer preset) GCC ignores gnu::flatten, the four-lane
+// helpers stay out-of-line calls from the target("avx2") functions, and a 256-bit vector passed
+// between code compiled with and without AVX breaks the ABI (garbage results, not a crash).
+// Unoptimised builds therefore run the two-lane path, which gives the same bits.
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && defined(__OPTIMIZE__)
 #include <immintrin.h>
 #define CDEM_LANES_AVX2 1 // a four-lane path compiled with target("avx2"), chosen at run time
 #endif
