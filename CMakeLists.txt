@@ -43,6 +43,7 @@ endif()
 add_subdirectory(core)
 add_subdirectory(config)
 add_subdirectory(io)
+add_subdirectory(studies)
 add_subdirectory(app)
 
 if(CDEM_BUILD_TESTS)

@@ -15,6 +15,9 @@
 #include "io/packing_file.hpp"
 #include "io/picture.hpp"
 #include "io/run_file.hpp"
+#include "studies/mpi_runner.hpp"
+#include "studies/runner.hpp"
+#include "studies/study.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -25,6 +28,7 @@
 #include <iostream>
 #include <optional>
 #include <sstream>
+#include <tuple>
 
 namespace {
 
@@ -517,6 +521,152 @@ int validate_command(const std::vector<std::string>& names, bool json, bool full
     return all_pass ? 0 : 1;
 }
 
+// `--shard k/n`: 0 <= k < n.
+std::pair<int, int> parse_shard(const std::string& text) {
+    const auto slash = text.find('/');
+    try {
+        if (slash != std::string::npos) {
+            std::size_t a = 0, b = 0;
+            const int k = std::stoi(text.substr(0, slash), &a);
+            const int n = std::stoi(text.substr(slash + 1), &b);
+            if (a == slash && b == text.size() - slash - 1 && n >= 1 && k >= 0 && k < n)
+                return {k, n};
+        }
+    } catch (const std::exception&) {
+    }
+    throw BadInput("--shard " + text +
+                   ": expected k/n with 0 <= k < n, e.g. --shard 0/4 (a job "
+                   "array's task id over its size)");
+}
+
+std::string study_note(const cdem::study::Progress& p, double elapsed) {
+    char note[96];
+    const double rate = elapsed > 0.0 ? 60.0 * static_cast<double>(p.done) / elapsed : 0.0;
+    std::snprintf(note, sizeof note, "| %lld failed | %.2f/min |", static_cast<long long>(p.failed),
+                  rate);
+    return note;
+}
+
+int study_command(const std::string& file, const std::string& dir, int threads, bool force,
+                  const std::string& shard, bool json, bool quiet) {
+    namespace st = cdem::study;
+    st::ResolvedStudy study;
+    st::RunOptions options;
+    options.threads = threads;
+    options.force = force;
+    if (!shard.empty())
+        std::tie(options.shard, options.shards) = parse_shard(shard);
+    try {
+        study = st::load_study(file);
+    } catch (const st::StudyError& e) {
+        throw BadInput(e.what());
+    }
+    const bool mpi = st::launched_by_mpi() && st::mpi_available();
+    cdem::app::ProgressBar bar("study " + study.definition.name, quiet || json);
+    bar.every_item();
+    const auto start = std::chrono::steady_clock::now();
+    const auto progress = [&](const st::Progress& p) {
+        const double elapsed =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        bar.update(p.done, p.total, study_note(p, elapsed));
+    };
+    st::StudyOutcome out;
+    int rank = 0;
+    try {
+        if (mpi) {
+            out = st::run_study_mpi(study, dir, options, progress, &rank);
+        } else {
+            st::prepare_folder(study, dir, options.force);
+            out = st::run_study(study, dir, options, progress);
+        }
+    } catch (const st::StudyError& e) {
+        throw BadInput(e.what());
+    }
+    if (rank != 0)
+        return 0;
+    const double per_minute =
+        out.seconds > 0.0 ? 60.0 * static_cast<double>(out.ran) / out.seconds : 0.0;
+    if (json) {
+        std::cout << "{\"study\": \"" << study.definition.name << "\", \"hash\": \"" << study.hash
+                  << "\", \"folder\": \"" << dir << "\", \"realisations\": " << out.realisations
+                  << ", \"already\": " << out.already << ", \"ran\": " << out.ran
+                  << ", \"failed\": " << out.failed << ", \"merged\": " << out.merged
+                  << ", \"seconds\": " << json_number(out.seconds)
+                  << ", \"busy_seconds\": " << json_number(out.busy_seconds)
+                  << ", \"per_minute\": " << json_number(per_minute) << "}\n";
+        return 0;
+    }
+    std::printf("study '%s' (hash %s): %lld realisations in %zu cells; %lld already recorded, "
+                "%lld run now in %.1f s (%.2f per minute), %lld of them did not end normally\n",
+                study.definition.name.c_str(), study.hash.c_str(),
+                static_cast<long long>(out.realisations), study.cells.size(),
+                static_cast<long long>(out.already), static_cast<long long>(out.ran), out.seconds,
+                per_minute, static_cast<long long>(out.failed));
+    if (out.merged >= 0)
+        std::printf("  merged %lld records: %s\n", static_cast<long long>(out.merged),
+                    (std::filesystem::path(dir) / "study.h5").c_str());
+    else
+        std::printf("  shard %d/%d done; when every shard is: cdem collect %s\n", options.shard,
+                    options.shards, dir.c_str());
+    return 0;
+}
+
+int collect_command(const std::string& dir) {
+    try {
+        const std::int64_t merged = cdem::study::collect(dir);
+        const auto study = cdem::study::read_folder(dir);
+        const std::int64_t total =
+            static_cast<std::int64_t>(study.cells.size()) * study.definition.realisations;
+        std::printf("collected %lld of %lld realisations: %s\n", static_cast<long long>(merged),
+                    static_cast<long long>(total),
+                    (std::filesystem::path(dir) / "study.h5").c_str());
+        return 0;
+    } catch (const cdem::study::StudyError& e) {
+        throw BadInput(e.what());
+    }
+}
+
+// `cdem run --from-study DIR --realisation K [--case C] [--variant V]`: the settings of that
+// realisation, exactly as the study ran it.
+cdem::RunSettings study_realisation_settings(const std::string& dir, std::int64_t realisation,
+                                             const std::string& case_name,
+                                             const std::string& variant) {
+    namespace st = cdem::study;
+    st::ResolvedStudy study;
+    try {
+        study = st::read_folder(dir);
+    } catch (const st::StudyError& e) {
+        throw BadInput(e.what());
+    }
+    std::vector<const st::Cell*> matches;
+    for (const st::Cell& c : study.cells)
+        if ((case_name.empty() || c.case_name == case_name) &&
+            (variant.empty() || c.variant == variant))
+            matches.push_back(&c);
+    if (matches.size() != 1) {
+        std::string cells;
+        for (const st::Cell& c : study.cells)
+            cells += " " + c.case_name + "/" + c.variant;
+        throw BadInput("--from-study " + dir + ": " +
+                       (matches.empty() ? std::string("no cell") : std::string("several cells")) +
+                       " match --case '" + case_name + "' --variant '" + variant +
+                       "'; the study's cells (case/variant):" + cells);
+    }
+    if (realisation < 0 || realisation >= study.definition.realisations)
+        throw BadInput("--realisation " + std::to_string(realisation) + ": the study has " +
+                       std::to_string(study.definition.realisations) +
+                       " realisations per cell, 0 to " +
+                       std::to_string(study.definition.realisations - 1));
+    const st::Cell& cell = *matches.front();
+    try {
+        return st::realisation_settings(
+            cell,
+            st::realisation_seeds(study.definition, cell.case_name, cell.variant, realisation));
+    } catch (const cdem::config::ConfigError& e) {
+        throw BadInput(e.what());
+    }
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -534,7 +684,6 @@ int main(int argc, char** argv) {
     std::vector<std::string> overrides;
     bool json = false, quiet = false;
     run->add_option("config", config_path, "TOML config (see `cdem config --defaults`)")
-        ->required()
         ->check(CLI::ExistingFile);
     run->add_option("-o,--output", output, "output HDF5 file")->required();
     run->add_option("--set", overrides,
@@ -548,6 +697,49 @@ int main(int argc, char** argv) {
                     "<sigma_h>+ field to this PNG");
     std::optional<std::int64_t> run_seed;
     run->add_option("--seed", run_seed, "packing seed (overrides packing.seed)");
+    std::string from_study, from_case, from_variant;
+    std::int64_t from_realisation = -1;
+    run->add_option("--from-study", from_study,
+                    "re-run one realisation of a study folder alone, bit for bit (CONFIG is "
+                    "then ignored; with --realisation, and --case/--variant when the study has "
+                    "several cells)");
+    run->add_option("--realisation", from_realisation, "with --from-study: the realisation id");
+    run->add_option("--case", from_case, "with --from-study: the case of the cell");
+    run->add_option("--variant", from_variant, "with --from-study: the variant of the cell");
+
+    auto* study = app.add_subcommand(
+        "study", "Run a study: every realisation of its cases x variants to failure, on threads "
+                 "or MPI ranks (mpirun -n P cdem study ...), each recorded crash-safe in "
+                 "STUDY_DIR/records/, merged into STUDY_DIR/study.h5. Re-running the same "
+                 "command (or --resume) runs only what is missing");
+    std::string study_file, study_dir, study_shard;
+    int study_threads = 0;
+    bool study_force = false, study_resume = false, study_json = false, study_quiet = false;
+    study->add_option("study", study_file, "study TOML ([study], [[case]], [[variant]])")
+        ->required()
+        ->check(CLI::ExistingFile);
+    study->add_option("-o,--output", study_dir, "study folder")->required();
+    study
+        ->add_option("--threads", study_threads,
+                     "realisations run at once on this machine (default: every core)")
+        ->check(CLI::Range(0, 4096));
+    study->add_flag("--resume", study_resume,
+                    "run only what is missing (what re-running the command does anyway)");
+    study->add_option("--shard", study_shard,
+                      "k/n: run only realisations whose index % n == k (job arrays without "
+                      "MPI); then `cdem collect STUDY_DIR`");
+    study->add_flag("--force", study_force,
+                    "replace another study (other definition hash) held by the folder");
+    study->add_flag("--json", study_json, "print the outcome as JSON");
+    study->add_flag("-q,--quiet", study_quiet, "no progress");
+
+    auto* collect = app.add_subcommand(
+        "collect", "Merge a study folder's records into STUDY_DIR/study.h5 (idempotent: after "
+                   "shards, or to look at a study in progress)");
+    std::string collect_dir;
+    collect->add_option("study_dir", collect_dir, "study folder")
+        ->required()
+        ->check(CLI::ExistingDirectory);
 
     auto* pack = app.add_subcommand(
         "pack", "Generate a Lubachevsky-Stillinger packing (with holes and fibres), bond it, "
@@ -613,10 +805,32 @@ int main(int argc, char** argv) {
 
     try {
         if (*run) {
+            if (!from_study.empty()) {
+                if (!config_path.empty() || run_seed || !overrides.empty())
+                    throw BadInput("--from-study takes the realisation's config from the study "
+                                   "folder: give no CONFIG, --seed or --set");
+                if (from_realisation < 0)
+                    throw BadInput("--from-study needs --realisation K");
+                check_output_folder(output);
+                if (!png.empty())
+                    check_output_folder(png);
+                const cdem::RunSettings s = study_realisation_settings(from_study, from_realisation,
+                                                                       from_case, from_variant);
+                return failure_command(s, make_specimen(s), output, png, json, quiet);
+            }
+            if (config_path.empty())
+                throw BadInput("run: a CONFIG file is required (or --from-study DIR)");
             if (run_seed)
                 overrides.push_back("packing.seed=" + std::to_string(*run_seed));
             return run_command(config_path, output, overrides, json, quiet, png);
         }
+        if (*study) {
+            (void)study_resume; // the default behaviour; the flag says so on the command line
+            return study_command(study_file, study_dir, study_threads, study_force, study_shard,
+                                 study_json, study_quiet);
+        }
+        if (*collect)
+            return collect_command(collect_dir);
         if (*pack)
             return pack_command(pack_config, pack_output, pack_overrides, pack_seed, pack_json);
         if (*calibrate) {

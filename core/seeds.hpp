@@ -18,6 +18,11 @@ inline constexpr std::string_view fibre_layout = "fibre_layout";
 // packing.seed of the k-th calibration packing (and of the fresh packings that verify it, from
 // index calibration.packings on).
 inline constexpr std::string_view calibration_packing = "calibration.packing";
+// A study's realisations (studies/study.hpp): the cell's base seed, and from it the packing.seed
+// and fibres.seed of realisation r.
+inline constexpr std::string_view study_cell = "study.cell";
+inline constexpr std::string_view study_packing = "study.packing";
+inline constexpr std::string_view study_fibre_layout = "study.fibre_layout";
 
 // SplitMix64's finaliser: a bijection of 64-bit words with full avalanche.
 constexpr std::uint64_t splitmix64(std::uint64_t x) {

@@ -263,7 +263,7 @@ std::string grid_collection(const std::string& h5_name, const std::vector<Frame>
 } // namespace
 
 void write_fracture_file(const std::filesystem::path& path, const std::string& resolved_toml,
-                         const FractureResult& result) {
+                         const FractureResult& result, const std::function<void(hid_t)>& stamp) {
     const Particles& p = result.final_state.particles;
     const std::size_t n = p.size(), bonds = result.final_state.bonds.size();
     // Frame 0, the reference, then one frame per snapshot.
@@ -304,6 +304,8 @@ void write_fracture_file(const std::filesystem::path& path, const std::string& r
             write_frames(file, result, frames);
             write_cracks(file, result);
             write_grid_frames(file, result);
+            if (stamp)
+                stamp(file);
         },
         [&] {
             write_xdmf(xdmf_path(path), h5_name, frames, n, {},

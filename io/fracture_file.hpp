@@ -6,12 +6,18 @@
 
 #include "core/fracture.hpp"
 
+#include <hdf5.h>
+
 #include <filesystem>
+#include <functional>
 #include <string>
 
 namespace cdem::io {
 
+// `stamp`, when given, writes more into the open file last (a study's record stamp,
+// io/study_file.hpp), inside the same atomic write.
 void write_fracture_file(const std::filesystem::path& path, const std::string& resolved_toml,
-                         const FractureResult& result);
+                         const FractureResult& result,
+                         const std::function<void(hid_t)>& stamp = {});
 
 } // namespace cdem::io

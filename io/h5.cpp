@@ -157,6 +157,120 @@ std::vector<double> read_doubles(hid_t parent, const std::string& name) {
     return data;
 }
 
+void write(hid_t parent, const std::string& name, const std::vector<std::string>& data) {
+    const Handle type = variable_string_type();
+    std::vector<const char*> texts;
+    for (const auto& v : data)
+        texts.push_back(v.c_str());
+    const hsize_t n = texts.size();
+    Handle space(H5Screate_simple(1, &n, nullptr), H5Sclose, "create the dataspace of " + name);
+    const Handle properties = untimed(H5P_DATASET_CREATE);
+    Handle set(H5Dcreate2(parent, name.c_str(), type.id(), space.id(), H5P_DEFAULT, properties.id(),
+                          H5P_DEFAULT),
+               H5Dclose, "create dataset " + name);
+    if (n > 0)
+        checked_status(H5Dwrite(set.id(), type.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, texts.data()),
+                       "write dataset " + name);
+}
+
+std::vector<std::int64_t> read_int64s(hid_t parent, const std::string& name) {
+    Handle set(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), H5Dclose, "open dataset " + name);
+    Handle space(H5Dget_space(set.id()), H5Sclose, "read the dataspace of " + name);
+    const hssize_t n = H5Sget_simple_extent_npoints(space.id());
+    std::vector<std::int64_t> data(static_cast<std::size_t>(n));
+    checked_status(H5Dread(set.id(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()),
+                   "read dataset " + name);
+    return data;
+}
+
+std::vector<std::string> read_strings(hid_t parent, const std::string& name) {
+    Handle set(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), H5Dclose, "open dataset " + name);
+    Handle space(H5Dget_space(set.id()), H5Sclose, "read the dataspace of " + name);
+    const hssize_t n = H5Sget_simple_extent_npoints(space.id());
+    std::vector<char*> texts(static_cast<std::size_t>(n), nullptr);
+    const Handle type = variable_string_type();
+    if (n > 0)
+        checked_status(H5Dread(set.id(), type.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, texts.data()),
+                       "read dataset " + name);
+    std::vector<std::string> out;
+    for (char* t : texts) {
+        out.emplace_back(t ? t : "");
+        H5free_memory(t);
+    }
+    return out;
+}
+
+std::vector<hsize_t> shape_of(hid_t parent, const std::string& name) {
+    Handle set(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), H5Dclose, "open dataset " + name);
+    Handle space(H5Dget_space(set.id()), H5Sclose, "read the dataspace of " + name);
+    const int rank = H5Sget_simple_extent_ndims(space.id());
+    if (rank < 0)
+        throw H5Error("HDF5: cannot read the rank of " + name);
+    std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
+    H5Sget_simple_extent_dims(space.id(), dims.data(), nullptr);
+    return dims;
+}
+
+H5T_class_t dataset_class(hid_t parent, const std::string& name) {
+    Handle set(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), H5Dclose, "open dataset " + name);
+    Handle type(H5Dget_type(set.id()), H5Tclose, "read the type of " + name);
+    return H5Tget_class(type.id());
+}
+
+H5T_class_t attribute_class(hid_t object, const std::string& name) {
+    Handle a(H5Aopen(object, name.c_str(), H5P_DEFAULT), H5Aclose, "open attribute " + name);
+    Handle type(H5Aget_type(a.id()), H5Tclose, "read the type of attribute " + name);
+    return H5Tget_class(type.id());
+}
+
+namespace {
+herr_t collect_name(hid_t, const char* name, const void*, void* out) {
+    static_cast<std::vector<std::string>*>(out)->emplace_back(name);
+    return 0;
+}
+herr_t collect_attribute_name(hid_t, const char* name, const H5A_info_t*, void* out) {
+    return collect_name(0, name, nullptr, out);
+}
+herr_t collect_link_name(hid_t, const char* name, const H5L_info_t*, void* out) {
+    return collect_name(0, name, nullptr, out);
+}
+} // namespace
+
+std::vector<std::string> attribute_names(hid_t object) {
+    std::vector<std::string> names;
+    hsize_t index = 0;
+    checked_status(
+        H5Aiterate2(object, H5_INDEX_NAME, H5_ITER_INC, &index, collect_attribute_name, &names),
+        "list attributes");
+    return names;
+}
+
+std::vector<std::string> link_names(hid_t group) {
+    std::vector<std::string> names;
+    hsize_t index = 0;
+    checked_status(H5Literate(group, H5_INDEX_NAME, H5_ITER_INC, &index, collect_link_name, &names),
+                   "list the links of a group");
+    return names;
+}
+
+bool exists(hid_t parent, const std::string& path) {
+    std::size_t from = path.front() == '/' ? 1 : 0;
+    while (from <= path.size()) {
+        const std::size_t slash = path.find('/', from);
+        const std::string prefix = path.substr(0, slash == std::string::npos ? path.size() : slash);
+        if (H5Lexists(parent, prefix.c_str(), H5P_DEFAULT) <= 0)
+            return false;
+        if (slash == std::string::npos)
+            return true;
+        from = slash + 1;
+    }
+    return true;
+}
+
+Handle open_group(hid_t parent, const std::string& path) {
+    return Handle(H5Gopen2(parent, path.c_str(), H5P_DEFAULT), H5Gclose, "open group " + path);
+}
+
 std::string read_string_attribute(hid_t object, const std::string& name) {
     Handle a(H5Aopen(object, name.c_str(), H5P_DEFAULT), H5Aclose, "open attribute " + name);
     const Handle type = variable_string_type();

@@ -53,7 +53,24 @@ void attribute(hid_t object, const std::string& name, std::int64_t value);
 void attribute(hid_t object, const std::string& name, const std::vector<std::int32_t>& values);
 void attribute(hid_t object, const std::string& name, const std::vector<std::string>& values);
 
+// Variable-length UTF-8 strings, one dimension (no checksum filter: HDF5 would checksum only
+// the heap references).
+void write(hid_t parent, const std::string& name, const std::vector<std::string>& data);
+
 std::vector<double> read_doubles(hid_t parent, const std::string& name);
+std::vector<std::int64_t> read_int64s(hid_t parent, const std::string& name);
+std::vector<std::string> read_strings(hid_t parent, const std::string& name);
+// The dimensions of a dataset.
+std::vector<hsize_t> shape_of(hid_t parent, const std::string& name);
+// Whether the dataset's (or the attribute's) type is an integer, a float or a string.
+H5T_class_t dataset_class(hid_t parent, const std::string& name);
+H5T_class_t attribute_class(hid_t object, const std::string& name);
+// Names of the attributes of an object and of the links in a group, in name order.
+std::vector<std::string> attribute_names(hid_t object);
+std::vector<std::string> link_names(hid_t group);
+// Whether a link path exists (every intermediate group included).
+bool exists(hid_t parent, const std::string& path);
+Handle open_group(hid_t parent, const std::string& path);
 std::string read_string_attribute(hid_t object, const std::string& name);
 double read_double_attribute(hid_t object, const std::string& name);
 std::int64_t read_int_attribute(hid_t object, const std::string& name);

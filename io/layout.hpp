@@ -142,4 +142,40 @@ inline constexpr const char* crack_load_axis = "load_axis";           // [2]
 // The Love–Weber grid of a failure run: /mesoscale/grid's nodes, and per frame σ_h and ⟨σ_h⟩₊
 // [frame, row, column] under the cell dataset names.
 
+// A study (studies/, `cdem study`): one record file per realisation, a failure-run file (above)
+// with a /study_record group, merged by `cdem collect` into STUDY_DIR/study.h5.
+inline constexpr const char* record_schema = "cdem.record"; // a realisation that did not run
+inline constexpr const char* study_schema = "cdem.study";   // STUDY_DIR/study.h5
+// The record's stamp (attributes): which study, cell and realisation it is, its seeds, status and
+// message; `complete` is written last, so a record without it is not one.
+inline constexpr const char* study_record = "/study_record";
+inline constexpr const char* record_complete = "complete";
+// Its run time and host (attributes): the only part of a record that differs between two runs
+// of the same study.
+inline constexpr const char* study_record_timing = "/study_record/timing";
+// study.h5: /provenance (attributes: versions, compiler, flags, the study definition and its
+// hash, seed, times); /cells/<case>/<variant> with attributes case, variant, config (resolved
+// TOML), realisations, and
+inline constexpr const char* study_provenance = "/provenance";
+inline constexpr const char* study_cells = "/cells";
+// the table: one dataset per column, a row per realisation (realisation, packing_seed,
+// fibre_seed, status, message, record, run_time, host, then every /summary attribute of the
+// records, by name; NaN, −1 or "" where a realisation has none);
+inline constexpr const char* study_table = "realisations";
+inline constexpr const char* study_columns = "columns"; // attribute of the table: column order
+// and the ragged arrays of all realisations one after another, realisation r being rows
+// [offsets[r], offsets[r + 1]) of each dataset of the group: the load–displacement curves
+// (/curve's columns), the event logs (/events'), the main crack's polyline [point, 2] and the
+// final positions of the failed disks [disk, 2].
+inline constexpr const char* study_curves = "curves";
+inline constexpr const char* study_events = "events";
+inline constexpr const char* study_main_crack = "main_crack_path";
+inline constexpr const char* study_failed_disks = "failed_disks";
+inline constexpr const char* study_points = "xy";
+inline constexpr const char* study_offsets = "offsets";
+// Columns and datasets that are timing or host provenance: all a comparison of two runs of a
+// study leaves out.
+inline constexpr const char* study_run_time = "run_time"; // [s]
+inline constexpr const char* study_host = "host";
+
 } // namespace cdem::layout

@@ -2,6 +2,11 @@
 
 #include "layout.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <system_error>
@@ -284,6 +289,19 @@ std::filesystem::path xdmf_path(const std::filesystem::path& h5_path) {
     return p.replace_extension(".xdmf");
 }
 
+// fsync of a file or a folder (a folder: the rename in it). Failing to sync is an error: the
+// caller would otherwise report a file safe that may not be.
+void sync_file(const std::filesystem::path& path) {
+    const int fd = ::open(path.c_str(), O_RDONLY);
+    if (fd < 0)
+        throw h5::H5Error("cannot open " + path.string() + " to sync it: " + std::strerror(errno));
+    const int status = ::fsync(fd);
+    const int error = errno;
+    ::close(fd);
+    if (status != 0)
+        throw h5::H5Error("cannot sync " + path.string() + ": " + std::strerror(error));
+}
+
 void write_atomically(const std::filesystem::path& path, const std::function<void(hid_t)>& body,
                       const std::function<void()>& companion) {
     const std::filesystem::path partial = path.string() + ".partial";
@@ -295,7 +313,11 @@ void write_atomically(const std::filesystem::path& path, const std::function<voi
                 throw h5::H5Error("HDF5: cannot flush " + partial.string());
         }
         companion();
+        // On disk before it gets its name: after a crash (or a kill of the machine) a file
+        // under its final name is whole (studies/: a record under its name is complete).
+        sync_file(partial);
         std::filesystem::rename(partial, path);
+        sync_file(path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path());
     } catch (...) {
         std::error_code ignored;
         std::filesystem::remove(partial, ignored);

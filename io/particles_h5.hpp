@@ -83,9 +83,10 @@ std::vector<double> grid_nodes(double origin, double cell, std::int32_t cells, d
 // `path` with extension .xdmf.
 std::filesystem::path xdmf_path(const std::filesystem::path& h5_path);
 
-// Runs `body` on a new HDF5 file PATH.partial, flushes it, writes the XDMF companion with
-// `companion`, then renames PATH.partial to PATH: an error or a kill leaves nothing under the
-// final name. On error the temporary and the companion are removed and the error rethrown.
+// Runs `body` on a new HDF5 file PATH.partial, flushes and closes it, writes the XDMF companion
+// with `companion`, fsyncs the file, renames PATH.partial to PATH and fsyncs the folder: an
+// error, a kill or a crash of the machine leaves nothing under the final name but a whole file. On
+// error the temporary and the companion are removed and the error rethrown.
 void write_atomically(const std::filesystem::path& path, const std::function<void(hid_t)>& body,
                       const std::function<void()>& companion);
 

@@ -57,3 +57,17 @@ add_test(NAME h5py_reads_the_failure_file
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_fracture_file.py $<TARGET_FILE:cdem>
                  ${PROJECT_SOURCE_DIR}/configs/cases/plate_with_hole.toml
                  ${CMAKE_CURRENT_BINARY_DIR}/h5py_failure_check)
+
+# The study runner through the command line (tests/check_study.py): the same results whatever
+# the threads, shards, MPI ranks (OpenMPI, 1 and 3 ranks, oversubscribed on 2 cores) or kills
+# (seeded, CDEM_TEST_SEED or --seed); failing realisations recorded; a realisation re-run alone;
+# another study's folder refused; the layout of study.h5.
+foreach(part threads shards resume mpi failure rerun refuse layout)
+  add_test(NAME study_${part}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_study.py $<TARGET_FILE:cdem>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/data/study_tiny.toml
+                   ${CMAKE_CURRENT_BINARY_DIR}/study_check ${part})
+  set_tests_properties(study_${part} PROPERTIES TIMEOUT 900 LABELS study)
+endforeach()
+cdem_test(test_study)
+target_link_libraries(test_study PRIVATE cdem_study)

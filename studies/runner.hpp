@@ -1,0 +1,88 @@
+// Running a study: its folder, the realisations still to run, running them over threads (this
+// file) or MPI ranks (mpi_runner.hpp), and the idempotent merge into study.h5.
+//
+// STUDY_DIR/
+//   study.toml            the self-contained definition (studies/study.hpp); its hash names the
+//   study started               when the folder was first prepared (provenance)
+//   records/<case>/<variant>/rNNNNNN.h5 (+ .xdmf)   one per realisation, written atomically
+//   study.h5              the merge (io/study_file.hpp), rewritten by every collect
+//
+// Nothing completed is lost by a kill: a record exists under its name only whole (write to a
+// temporary, fsync, rename), and a run of the same study skips every valid record. A record that
+// fails its check (cut short, corrupt, another study's) is set aside as .corrupt and re-run.
+#pragma once
+
+#include "io/study_file.hpp"
+#include "study.hpp"
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <mutex>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace cdem::study {
+
+struct WorkItem {
+    std::size_t cell = 0;
+    std::int64_t realisation = 0;
+};
+
+struct RunOptions {
+    int threads = 0; // 0: every core
+    int shard = 0, shards = 1;
+    bool force = false; // replace another study in the folder
+};
+
+// Realisations done (of those this run had to do), of which did not end normally.
+struct Progress {
+    std::int64_t done = 0, total = 0, failed = 0;
+};
+using ProgressFn = std::function<void(const Progress&)>;
+
+struct StudyOutcome {
+    std::int64_t realisations = 0; // in the study
+    std::int64_t already = 0;      // valid records found
+    std::int64_t ran = 0;          // by this run
+    std::int64_t failed = 0;       // of those: status error, unstable or time_limit
+    std::int64_t merged = -1;      // valid records in study.h5; −1: not collected (a shard)
+    double seconds = 0.0;          // wall time of this run
+    double busy_seconds = 0.0;     // sum of the realisations' run times
+};
+
+// Creates the folder and its definition, or checks that it holds this study (the hash): another
+// study is refused (StudyError) unless force, which removes its records and study.h5.
+void prepare_folder(const ResolvedStudy& study, const std::filesystem::path& dir, bool force);
+// The study a folder holds (its study.toml); StudyError when it holds none.
+ResolvedStudy read_folder(const std::filesystem::path& dir);
+
+// The realisations without a valid record, in study order (cells, then realisations), those of
+// shard k of n only (global index % n == k). Invalid records found are renamed to .corrupt.
+std::vector<WorkItem> pending(const ResolvedStudy& study, const std::filesystem::path& dir,
+                              int shard = 0, int shards = 1);
+
+// Runs one realisation and writes its record. Never throws for the realisation's own failures
+// (bad layout, instability, time limit, any exception): they are recorded with their status and
+// message. Throws only when the record cannot be written.
+io::RecordStamp run_realisation(const ResolvedStudy& study, const WorkItem& item,
+                                const std::filesystem::path& dir);
+
+// Runs the pending realisations on threads (one realisation per thread at a time, dynamic
+// order), then merges unless sharded.
+StudyOutcome run_study(const ResolvedStudy& study, const std::filesystem::path& dir,
+                       const RunOptions& options, const ProgressFn& progress);
+
+// Merges the folder's records into study.h5; returns the number of valid records merged.
+std::int64_t collect(const std::filesystem::path& dir);
+
+// The provenance attributes of study.h5: cdem version and git commit, compiler and flags,
+// library versions, the definition and its hash, seed, start and collect times, host.
+std::vector<std::pair<std::string, std::string>> provenance(const ResolvedStudy& study,
+                                                            const std::filesystem::path& dir);
+
+// HDF5 as Debian builds it is not thread-safe: every HDF5 call of a study holds this lock.
+std::mutex& hdf5_lock();
+
+} // namespace cdem::study

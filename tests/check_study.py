@@ -1,0 +1,334 @@
+#!/usr/bin/python3
+"""Checks of the study runner through the command line (ctest runs each part): results are
+the same, in every record and dataset but timing and host provenance, whatever the thread
+count, shard split, MPI rank count or interruption history; a failing realisation is recorded;
+a realisation re-runs alone bit for bit; another study's folder is refused.
+
+Usage: tests/check_study.py CDEM STUDY.toml WORK_DIR PART [--seed S] [--kills K]
+PART: threads | shards | resume | mpi | failure | rerun | refuse | layout
+
+Two runs are compared dataset by dataset and attribute by attribute (the bytes of each array):
+every record file of the study folder and study.h5, leaving out only /provenance, the
+run_time and host columns of the tables and /study_record/timing of the records."""
+import argparse
+import os
+import random
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+import h5py
+import numpy as np
+
+# What two runs of a study may differ in: timing and host provenance (io/layout.hpp).
+SKIPPED_GROUPS = {"/provenance", "/study_record/timing"}
+SKIPPED_NAMES = {"run_time", "host"}
+
+
+def fail(message):
+    print("FAIL:", message)
+    sys.exit(1)
+
+
+def run(cmd, expect=0, env=None, **kw):
+    print("$", " ".join(cmd), flush=True)
+    p = subprocess.run(cmd, capture_output=True, text=True, env=env, **kw)
+    if expect is not None and p.returncode != expect:
+        print(p.stdout)
+        print(p.stderr)
+        fail(f"exit status {p.returncode}, expected {expect}: {' '.join(cmd)}")
+    return p
+
+
+def same_value(a, b):
+    if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
+        a, b = np.asarray(a), np.asarray(b)
+        if a.dtype.kind in "OSU" or b.dtype.kind in "OSU":
+            return a.shape == b.shape and [str(x) for x in a.ravel()] == [str(x) for x in b.ravel()]
+        return a.shape == b.shape and a.dtype == b.dtype and a.tobytes() == b.tobytes()
+    if isinstance(a, float) and isinstance(b, float) and np.isnan(a) and np.isnan(b):
+        return True
+    return a == b
+
+
+def compare_h5(path_a, path_b):
+    """Every dataset and attribute of a equals b's, but the skipped ones; the same names."""
+    with h5py.File(path_a, "r") as fa, h5py.File(path_b, "r") as fb:
+        names_a, names_b = [], []
+        fa.visit(names_a.append)
+        fb.visit(names_b.append)
+        kept = lambda n: not any(("/" + n).startswith(g) for g in SKIPPED_GROUPS)
+        names_a = sorted(n for n in names_a if kept(n))
+        names_b = sorted(n for n in names_b if kept(n))
+        if names_a != names_b:
+            fail(f"{path_a} and {path_b} hold different objects: "
+                 f"{sorted(set(names_a) ^ set(names_b))[:10]}")
+        for n in [""] + names_a:
+            oa, ob = (fa[n], fb[n]) if n else (fa, fb)
+            if sorted(oa.attrs) != sorted(ob.attrs):
+                fail(f"{path_a}:{n}: attributes differ: {sorted(oa.attrs)} / {sorted(ob.attrs)}")
+            for k in oa.attrs:
+                if not same_value(oa.attrs[k], ob.attrs[k]):
+                    fail(f"{path_a}:{n} attribute {k}: {oa.attrs[k]!r} != {ob.attrs[k]!r}")
+            if isinstance(oa, h5py.Dataset) and n.rsplit("/", 1)[-1] not in SKIPPED_NAMES:
+                if not same_value(oa[()], ob[()]):
+                    fail(f"{path_a}:{n}: the data differ from {path_b}")
+
+
+def records_of(folder):
+    out = []
+    for root, _, files in os.walk(os.path.join(folder, "records")):
+        for f in files:
+            out.append(os.path.relpath(os.path.join(root, f), folder))
+    return sorted(out)
+
+
+def compare_studies(a, b):
+    ra, rb = records_of(a), records_of(b)
+    ra = [r for r in ra if not r.endswith(".corrupt")]
+    rb = [r for r in rb if not r.endswith(".corrupt")]
+    if ra != rb:
+        fail(f"{a} and {b} hold different record files: {sorted(set(ra) ^ set(rb))}")
+    for r in ra:
+        if r.endswith(".partial"):
+            fail(f"{b}: a temporary file is left: {r}")
+        if r.endswith(".h5"):
+            compare_h5(os.path.join(a, r), os.path.join(b, r))
+        elif open(os.path.join(a, r), "rb").read() != open(os.path.join(b, r), "rb").read():
+            fail(f"{r} differs between {a} and {b}")
+    compare_h5(os.path.join(a, "study.h5"), os.path.join(b, "study.h5"))
+    print(f"same results: {a} and {b} ({len(ra)} record files and study.h5)")
+
+
+def study(cdem, toml, out, *extra, expect=0, env=None):
+    return run([cdem, "study", toml, "-o", out, "--quiet", *extra], expect=expect, env=env)
+
+
+def study_copy(args, name, replacements):
+    """A copy of the study file in the work folder (its case config path made absolute)."""
+    text = open(args.study).read()
+    configs = os.path.abspath(os.path.join(os.path.dirname(args.study), "../../configs"))
+    text = text.replace('config = "../../configs/', f'config = "{configs}/')
+    for old, new in replacements:
+        if old not in text:
+            fail(f"{args.study} has no '{old}' to change")
+        text = text.replace(old, new)
+    path = os.path.join(args.work, name)
+    open(path, "w").write(text)
+    return path
+
+
+def reference(args):
+    ref = os.path.join(args.work, "reference")
+    study(args.cdem, args.study, ref, "--threads", "2")
+    return ref
+
+
+def part_threads(args):
+    ref = reference(args)
+    one = os.path.join(args.work, "one_thread")
+    study(args.cdem, args.study, one, "--threads", "1")
+    compare_studies(ref, one)
+
+
+def part_shards(args):
+    ref = reference(args)
+    out = os.path.join(args.work, "shards")
+    # The shards side by side, as a job array would run them, then the merge.
+    procs = [subprocess.Popen([args.cdem, "study", args.study, "-o", out, "--quiet",
+                               "--threads", "1", "--shard", f"{k}/3"]) for k in range(1)]
+    for p in procs:
+        if p.wait() != 0:
+            fail("shard 0/3 failed")
+    procs = [subprocess.Popen([args.cdem, "study", args.study, "-o", out, "--quiet",
+                               "--threads", "1", "--shard", f"{k}/3"]) for k in (1, 2)]
+    for p in procs:
+        if p.wait() != 0:
+            fail("a shard failed")
+    if os.path.exists(os.path.join(out, "study.h5")):
+        fail("a shard merged: only collect should")
+    run([args.cdem, "collect", out])
+    compare_studies(ref, out)
+    run([args.cdem, "study", args.study, "-o", out, "--shard", "3/3"], expect=2)
+
+
+def part_resume(args):
+    # Three times the realisations: a history long enough for the kills.
+    args.study = study_copy(args, "longer.toml", [("realisations = 4", "realisations = 12")])
+    ref = reference(args)
+    out = os.path.join(args.work, "killed")
+    rng = random.Random(args.seed)
+    print(f"kill-and-resume: seed {args.seed} (--seed to repeat), at least {args.kills} kills")
+    # How long a straight run takes, to spread the kills over it.
+    start = time.monotonic()
+    study(args.cdem, args.study, os.path.join(args.work, "timed"), "--threads", "2")
+    straight = time.monotonic() - start
+    # One interruption history with at least `kills` kills: if a resumed run ends before its
+    # kill, the history is too short and starts over in a fresh folder.
+    kills, attempts = 0, 0
+    while True:
+        attempts += 1
+        if attempts > 60:
+            fail(f"no history of {args.kills} kills in 60 attempts")
+        p = subprocess.Popen([args.cdem, "study", args.study, "-o", out, "--quiet",
+                              "--threads", "2"])
+        if kills < args.kills:
+            delay = rng.uniform(0.08, 0.3) * straight
+            try:
+                p.wait(timeout=delay)
+            except subprocess.TimeoutExpired:
+                p.send_signal(signal.SIGKILL)
+                p.wait()
+                kills += 1
+                done = len([r for r in records_of(out) if r.endswith(".h5")])
+                print(f"  kill {kills} after {delay:.2f} s: {done} records on disk", flush=True)
+                continue
+            if p.returncode != 0:
+                fail(f"a resumed run failed with status {p.returncode}")
+            print(f"  the run ended before the kill at {delay:.2f} s, after {kills} kills: "
+                  "a fresh history", flush=True)
+            shutil.rmtree(out)
+            kills = 0
+            continue
+        if p.wait() != 0:
+            fail("the final resume failed")
+        break
+    compare_studies(ref, out)
+    # A record damaged after the fact (truncated) is set aside and re-run, never merged.
+    victim = os.path.join(out, [r for r in records_of(out) if r.endswith("r000001.h5")][0])
+    with open(victim, "r+b") as f:
+        f.truncate(os.path.getsize(victim) // 2)
+    p = study(args.cdem, args.study, out, "--threads", "2", "--resume")
+    if not os.path.exists(victim + ".corrupt"):
+        fail("the truncated record was not set aside")
+    compare_studies(ref, out)
+    print(f"kill-and-resume: {kills} kills survived, results equal to the straight run")
+
+
+def mpi_env():
+    env = dict(os.environ)
+    # OpenMPI refuses root unless told; CI runs as root in a container.
+    env.update({"OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1",
+                "OMPI_MCA_rmaps_base_oversubscribe": "1"})
+    return env
+
+
+def part_mpi(args):
+    if shutil.which("mpirun") is None:
+        fail("mpirun not found: scripts/setup-debian.sh installs openmpi-bin")
+    ref = reference(args)
+    for ranks in (1, 3):
+        out = os.path.join(args.work, f"mpi{ranks}")
+        run(["mpirun", "--oversubscribe", "-n", str(ranks), args.cdem, "study", args.study,
+             "-o", out, "--quiet"], env=mpi_env())
+        compare_studies(ref, out)
+
+
+def part_failure(args):
+    ref = reference(args)
+    with h5py.File(os.path.join(ref, "study.h5"), "r") as f:
+        t = f["cells/single_fibre/impossible/realisations"]
+        status = [s.decode() for s in t["status"][()]]
+        message = [s.decode() for s in t["message"][()]]
+        if status != ["error"] * len(status):
+            fail(f"the impossible variant's realisations: status {status}, expected error")
+        if not all("does not fit" in m for m in message):
+            fail(f"their messages do not say why: {message}")
+        strong = [s.decode() for s in f["cells/single_fibre/strong/realisations/status"][()]]
+        if any(s not in ("failed", "max_strain") for s in strong):
+            fail(f"the strong variant did not run to its end: {strong}")
+    print(f"the failing realisations are recorded ({message[0][:70]}...), the study completed")
+
+
+def part_rerun(args):
+    ref = reference(args)
+    out = os.path.join(args.work, "rerun.h5")
+    run([args.cdem, "run", "--from-study", ref, "--realisation", "2", "--case", "single_fibre",
+         "--variant", "strong", "-o", out, "--quiet"])
+    record = os.path.join(ref, "records/single_fibre/strong/r000002.h5")
+    # The same file but the stamp: compare everything the run wrote.
+    global SKIPPED_GROUPS
+    saved = SKIPPED_GROUPS
+    SKIPPED_GROUPS = SKIPPED_GROUPS | {"/study_record"}
+    compare_h5(record, out)
+    SKIPPED_GROUPS = saved
+    print("realisation 2 re-run alone equals its record")
+    run([args.cdem, "run", "--from-study", ref, "--realisation", "9", "--case", "single_fibre",
+         "--variant", "strong", "-o", out], expect=2)
+    p = run([args.cdem, "run", "--from-study", ref, "--realisation", "0", "-o", out], expect=2)
+    if "several cells" not in p.stderr:
+        fail(f"an ambiguous cell: unclear message: {p.stderr}")
+
+
+def part_refuse(args):
+    ref = reference(args)
+    other = study_copy(args, "other.toml", [("seed = 7", "seed = 8")])
+    p = study(args.cdem, other, ref, expect=2)
+    if "--force" not in p.stderr or "tiny" not in p.stderr:
+        fail(f"refusal without a clear message: {p.stderr}")
+    print("another study's folder refused:", p.stderr.strip())
+
+
+def part_layout(args):
+    ref = reference(args)
+    path = os.path.join(ref, "study.h5")
+    run(["h5dump", "-H", path])
+    with h5py.File(path, "r") as f:
+        if f.attrs["cdem_schema"] != "cdem.study":
+            fail("schema attribute")
+        for key in ("cdem_version", "git_commit", "compiler", "build_flags", "hdf5_version",
+                    "boost_version", "study_definition", "study_hash", "study_seed", "started",
+                    "collected"):
+            if key not in f["provenance"].attrs:
+                fail(f"provenance lacks {key}")
+        cell = f["cells/single_fibre/strong"]
+        t = cell["realisations"]
+        columns = [c for c in t.attrs["columns"]]
+        n = cell.attrs["realisations"]
+        for c in columns:
+            if t[c].shape != (n,):
+                fail(f"column {c}: shape {t[c].shape}, expected ({n},)")
+        for c in ("realisation", "packing_seed", "fibre_seed", "status", "run_time", "peak_load",
+                  "first_mechanism", "main_crack_angle", "initiation_load"):
+            if c not in columns:
+                fail(f"the table lacks {c}")
+        if len(set(t["packing_seed"][()])) != n:
+            fail("realisations share a packing seed")
+        for g in ("curves", "events", "main_crack_path", "failed_disks"):
+            off = cell[g]["offsets"][()]
+            if off.shape != (n + 1,) or off[0] != 0 or np.any(np.diff(off) < 0):
+                fail(f"{g}/offsets malformed: {off}")
+            for name, d in cell[g].items():
+                if name != "offsets" and d.shape[0] != off[-1]:
+                    fail(f"{g}/{name}: {d.shape[0]} rows, offsets say {off[-1]}")
+        curve = cell["curves"]
+        off = curve["offsets"][()]
+        peak = np.array([curve["load"][off[r]:off[r + 1]].max() for r in range(n)])
+        # The peak is tracked every step, the curve sampled every record_every steps.
+        table_peak = t["peak_load"][()]
+        if np.any(peak > table_peak * (1 + 1e-12)) or np.any(peak < 0.9 * table_peak):
+            fail(f"the curves' maxima {peak} do not match the table's peak loads {table_peak}")
+    print(f"study.h5 layout: {len(columns)} columns, ragged curves, events, paths, failed disks")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("cdem")
+    ap.add_argument("study")
+    ap.add_argument("work")
+    ap.add_argument("part", choices=["threads", "shards", "resume", "mpi", "failure", "rerun",
+                                     "refuse", "layout"])
+    ap.add_argument("--seed", type=int, default=int(os.environ.get("CDEM_TEST_SEED", "20261216")))
+    ap.add_argument("--kills", type=int, default=6)
+    args = ap.parse_args()
+    args.work = os.path.join(args.work, args.part)
+    shutil.rmtree(args.work, ignore_errors=True)
+    os.makedirs(args.work)
+    globals()["part_" + args.part](args)
+    print("PASS")
+
+
+if __name__ == "__main__":
+    main()
