@@ -254,11 +254,11 @@ double damping_lanes(Particles& p, const Damping& d) {
 [[gnu::target("avx2"), gnu::flatten]] double damping_avx2(Particles& p, const Damping& d) {
     return damping_lanes<lanes::f64x4>(p, d);
 }
-#endif
 
 bool four_lanes() {
     return lanes::width_in_use() == 4;
 }
+#endif
 
 } // namespace
 

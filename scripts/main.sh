@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# The main job: install what is needed, build cdem (release), verify it, run the demo tension
-# and the default packing, and draw both.
-# Usage: scripts/main.sh [OUTPUT_DIR]   (default: out/demo)
+# The main job: install what is needed, build cdem (release), verify it, run the quick study
+# (configs/studies/quick.toml) and summarise it.
+# Usage: scripts/main.sh [OUTPUT_DIR]   (default: out)
+# Re-running resumes the study where it stopped (only missing realisations run).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-out=${1:-out/demo}
+out=${1:-out}
 
 scripts/setup-debian.sh
 cmake --preset release >/dev/null
@@ -15,13 +16,8 @@ mkdir -p "$out"
 # (`cdem validate plate_hole_crack --full`: 10 plates of 10^4 disks, 4 minutes; README).
 build/release/app/cdem validate cantilever two_disk_energy packing volume_average calibration \
   cell_size ddzm_bond energy_balance bending_crack fibre_competition kirsch
-build/release/app/cdem run configs/demo/lattice_tension.toml -o "$out/lattice_tension.h5"
-/usr/bin/python3 scripts/plot_run.py "$out/lattice_tension.h5" -o "$out/lattice_tension.png"
-build/release/app/cdem pack configs/packing/default.toml -o "$out/packing.h5"
-/usr/bin/python3 scripts/plot_packing.py "$out/packing.h5" -o "$out/packing.png"
-# A plate with a hole loaded to failure (2500 disks: a minute), and its crack pattern.
-build/release/app/cdem run configs/cases/plate_with_hole.toml -o "$out/plate_with_hole.h5" \
-  --png "$out/plate_with_hole.png" --set packing.disks=2500 -q
-echo "main: results in $out/: lattice_tension.h5 and packing.h5 (each with an .xdmf for ParaView),"
-echo "      lattice_tension.png (load-displacement curve), packing.png (the default packing),"
-echo "      plate_with_hole.h5 and plate_with_hole.png (a plate loaded to failure, its crack pattern)"
+build/release/app/cdem study configs/studies/quick.toml -o "$out/quick"
+/usr/bin/python3 studies/summarise.py "$out/quick"
+echo "main: the quick study is in $out/quick/: study.h5 (every realisation's table, curves, events,"
+echo "      crack paths; h5py or h5dump), records/ (one failure-run file per realisation, with an"
+echo "      .xdmf for ParaView), summary.csv"

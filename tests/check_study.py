@@ -212,6 +212,9 @@ def mpi_env():
     # OpenMPI refuses root unless told; CI runs as root in a container.
     env.update({"OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1",
                 "OMPI_MCA_rmaps_base_oversubscribe": "1"})
+    # OpenMPI does not free what MPI_Init allocates: LeakSanitizer (a sanitizer build) would
+    # report it as ours.
+    env["ASAN_OPTIONS"] = env.get("ASAN_OPTIONS", "") + ":detect_leaks=0"
     return env
 
 
