@@ -191,3 +191,18 @@ TEST(StudyFolder, PendingSkipsValidRecordsAndSetsAsideDamagedOnes) {
     EXPECT_EQ(collect(dir), 1);
     fs::remove_all(dir);
 }
+
+TEST(StudyRealisation, ATimeLimitIsRecordedAsSuchNotFatal) {
+    const fs::path dir = fs::temp_directory_path() / "cdem_test_study_time_limit";
+    fs::remove_all(dir);
+    ResolvedStudy s = load_study(tiny);
+    s.definition.time_limit = 1e-6; // reached at the first progress report
+    prepare_folder(s, dir, false);
+    const cdem::io::RecordStamp stamp = run_realisation(s, {0, 0}, dir);
+    EXPECT_EQ(stamp.status, "time_limit");
+    EXPECT_NE(stamp.message.find("study.time_limit"), std::string::npos) << stamp.message;
+    const cdem::io::RecordCheck check = cdem::io::check_record(dir / record_path(s.cells[0], 0),
+                                                               s.hash, "single_fibre", "strong", 0);
+    EXPECT_TRUE(check.valid) << check.reason;
+    fs::remove_all(dir);
+}
