@@ -2,7 +2,8 @@ include(GoogleTest)
 
 # One GoogleTest executable per test file; ctest runs each test case as its own test.
 # An optional second argument labels its tests (ctest -L / -LE): "full_size" tests run the
-# issue's full-size checks, in the release preset only (the debug preset excludes the label:
+# issue's full-size checks, in the "full" test preset only (scripts/test.sh --full; 3 to 17
+# minutes by machine, too long for every CI run; the debug preset excludes the label too:
 # under the sanitizers they would take an hour; the same code runs there at smaller sizes).
 function(cdem_test name)
   add_executable(${name} ${name}.cpp)
