@@ -44,6 +44,7 @@ add_subdirectory(core)
 add_subdirectory(config)
 add_subdirectory(io)
 add_subdirectory(studies)
+add_subdirectory(stats)
 add_subdirectory(app)
 
 if(CDEM_BUILD_TESTS)

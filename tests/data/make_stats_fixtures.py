@@ -1,0 +1,390 @@
+#!/usr/bin/python3
+"""Reference values of the statistics library (stats/) from SciPy and NumPy.
+
+Draws small fixed samples (seeded NumPy generator), evaluates each estimator of stats/ with
+SciPy/NumPy, and writes them twice: tests/data/stats_fixtures.json (to read) and
+tests/data/stats_fixtures.hpp (constexpr arrays and values that tests/test_stats.cpp includes;
+the project has no JSON reader). Run with Debian's python3 (python3-scipy, python3-numpy):
+
+    /usr/bin/python3 tests/data/make_stats_fixtures.py
+
+Where SciPy has no function for a quantity (the Weibull profile-likelihood root, the observed
+information, Cohen's d), the reference is computed here from its formula with SciPy's root
+finder and distributions, independently of the C++ code, and cross-checked numerically.
+"""
+
+import json
+import math
+import pathlib
+
+import numpy as np
+import scipy
+from scipy import optimize, special, stats
+
+HERE = pathlib.Path(__file__).resolve().parent
+SEED = 20240607
+
+
+def rounded(a, digits):
+    """Values rounded to `digits` decimals: readable, and exactly the doubles C++ parses."""
+    return [float(round(float(v), digits)) for v in a]
+
+
+rng = np.random.default_rng(SEED)
+weibull_a = rounded(stats.weibull_min.rvs(6.0, scale=150.0, size=40, random_state=rng), 3)
+weibull_b = rounded(stats.weibull_min.rvs(4.5, scale=135.0, size=35, random_state=rng), 3)
+normal_s = rounded(rng.normal(10.0, 2.0, size=50), 4)
+lognormal_s = rounded(rng.lognormal(3.0, 0.4, size=45), 4)
+tied_a = [float(v) for v in rng.integers(0, 12, size=25)]
+tied_b = [float(v) for v in rng.integers(2, 14, size=30)]
+bimodal = rounded(np.concatenate([rng.normal(100.0, 5.0, 30), rng.normal(160.0, 5.0, 30)]), 3)
+with_nan = list(weibull_a[:20])
+with_nan[3] = math.nan
+with_nan[11] = math.nan
+with_nan[17] = math.nan
+
+out = {}  # name -> value (float, int, list of floats, or list of dicts for cases)
+out["seed"] = SEED
+out["weibull_a"] = weibull_a
+out["weibull_b"] = weibull_b
+out["normal_sample"] = normal_s
+out["lognormal_sample"] = lognormal_s
+out["tied_a"] = tied_a
+out["tied_b"] = tied_b
+out["bimodal"] = bimodal
+out["with_nan"] = with_nan
+
+
+# --- Descriptive ------------------------------------------------------------------------------
+def summary(name, x):
+    x = np.asarray(x)
+    x = x[~np.isnan(x)]
+    out[name + "_n"] = int(x.size)
+    out[name + "_mean"] = float(np.mean(x))
+    out[name + "_std"] = float(np.std(x, ddof=1))
+    out[name + "_cov"] = float(np.std(x, ddof=1) / np.mean(x))
+    out[name + "_median"] = float(np.median(x))
+    for p in (5, 25, 75, 95):
+        out[name + f"_q{p:02d}"] = float(np.quantile(x, p / 100))
+    out[name + "_skewness"] = float(stats.skew(x, bias=False))
+    out[name + "_min"] = float(np.min(x))
+    out[name + "_max"] = float(np.max(x))
+
+
+summary("summary_a", weibull_a)
+summary("summary_nan", with_nan)
+quantile_p = [0.0, 0.01, 0.1, 1 / 3, 0.5, 0.9, 0.975, 1.0]
+out["quantile_p"] = quantile_p
+out["quantile_a"] = [float(np.quantile(weibull_a, p)) for p in quantile_p]
+xs = np.sort(tied_a)
+ux = np.unique(xs)
+out["ecdf_x"] = [float(v) for v in ux]
+out["ecdf_f"] = [float(v) for v in np.searchsorted(xs, ux, side="right") / xs.size]
+
+# --- Bootstrap: scipy.stats.bootstrap's intervals from its own replicates ---------------------
+# The C++ code draws other resamples (Boost.Random), so the comparison is of the interval given
+# the replicates: the replicates are written out, and the C++ code turns them into intervals.
+boot_x = np.asarray(weibull_a[:20])
+out["boot_sample"] = [float(v) for v in boot_x]
+out["boot_resamples"] = 299
+out["boot_level"] = 0.9
+for stat_name, fn in (("mean", np.mean), ("median", np.median)):
+    for method in ("percentile", "BCa"):
+        res = stats.bootstrap((boot_x,), fn, n_resamples=299, confidence_level=0.9,
+                              method=method, random_state=np.random.default_rng(SEED + 1))
+        reps = res.bootstrap_distribution
+        # The same generator state gives the same resamples for both methods.
+        key = f"boot_{stat_name}"
+        if key + "_replicates" in out:
+            assert out[key + "_replicates"] == [float(v) for v in reps]
+        out[key + "_replicates"] = [float(v) for v in reps]
+        out[key + f"_{method.lower()}_low"] = float(res.confidence_interval.low)
+        out[key + f"_{method.lower()}_high"] = float(res.confidence_interval.high)
+
+# --- Fits -------------------------------------------------------------------------------------
+def weibull_mle(x):
+    x = np.asarray(x, dtype=float)
+    lx = np.log(x)
+
+    def profile(m):  # d/dm of the profile log-likelihood, scaled: zero at the MLE
+        w = np.exp(m * (lx - lx.max()))
+        return np.sum(w * lx) / np.sum(w) - 1.0 / m - lx.mean()
+
+    m = optimize.brentq(profile, 0.05, 200.0, xtol=1e-15, rtol=4 * np.finfo(float).eps,
+                        maxiter=500)
+    lam = float(np.mean(x ** m) ** (1.0 / m))
+    ll = float(np.sum(stats.weibull_min.logpdf(x, m, scale=lam)))
+    return m, lam, ll
+
+
+def weibull_observed_information_log(x, m, lam):
+    """-Hessian of the log-likelihood in (log m, log λ), closed form."""
+    x = np.asarray(x, dtype=float)
+    n = x.size
+    t = x / lam
+    u = np.log(t)
+    tm = t ** m
+    d2_mm = -n / m**2 - np.sum(tm * u * u)
+    d2_ll = n * m / lam**2 - m * (m + 1) / lam**2 * np.sum(tm)
+    d2_ml = -n / lam + np.sum(tm) / lam + m / lam * np.sum(tm * u)
+    d_m = n / m + np.sum(u) - np.sum(tm * u)
+    d_l = -n * m / lam + m / lam * np.sum(tm)
+    # chain rule to a = log m, b = log λ (the gradient terms vanish at the MLE)
+    h = np.array([[m * m * d2_mm + m * d_m, m * lam * d2_ml],
+                  [m * lam * d2_ml, lam * lam * d2_ll + lam * d_l]])
+    return -h
+
+
+def weibull_hessian_numeric(x, m, lam, h=1e-4):
+    def ll(a, b):
+        return np.sum(stats.weibull_min.logpdf(x, math.exp(a), scale=math.exp(b)))
+
+    a0, b0 = math.log(m), math.log(lam)
+    H = np.zeros((2, 2))
+    H[0, 0] = (ll(a0 + h, b0) - 2 * ll(a0, b0) + ll(a0 - h, b0)) / h**2
+    H[1, 1] = (ll(a0, b0 + h) - 2 * ll(a0, b0) + ll(a0, b0 - h)) / h**2
+    H[0, 1] = H[1, 0] = (ll(a0 + h, b0 + h) - ll(a0 + h, b0 - h) - ll(a0 - h, b0 + h)
+                         + ll(a0 - h, b0 - h)) / (4 * h * h)
+    return -H
+
+
+def weibull_refs(name, x):
+    m, lam, ll = weibull_mle(x)
+    info = weibull_observed_information_log(x, m, lam)
+    num = weibull_hessian_numeric(np.asarray(x), m, lam)
+    assert np.allclose(info, num, rtol=1e-5), (info, num)
+    cov = np.linalg.inv(info)
+    z = stats.norm.ppf(0.975)
+    se_a, se_b = math.sqrt(cov[0, 0]), math.sqrt(cov[1, 1])
+    out[name + "_m"] = m
+    out[name + "_scale"] = lam
+    out[name + "_loglik"] = ll
+    out[name + "_m_low"] = m * math.exp(-z * se_a)
+    out[name + "_m_high"] = m * math.exp(z * se_a)
+    out[name + "_scale_low"] = lam * math.exp(-z * se_b)
+    out[name + "_scale_high"] = lam * math.exp(z * se_b)
+    c, loc, scale = stats.weibull_min.fit(x, floc=0)
+    out[name + "_scipy_fit_m"] = float(c)
+    out[name + "_scipy_fit_scale"] = float(scale)
+    out[name + "_scipy_fit_loglik"] = float(np.sum(stats.weibull_min.logpdf(x, c, scale=scale)))
+    return m, lam
+
+
+def other_fits(name, x):
+    mu, sigma = stats.norm.fit(x)
+    out[name + "_normal_mean"] = float(mu)
+    out[name + "_normal_sigma"] = float(sigma)
+    out[name + "_normal_loglik"] = float(np.sum(stats.norm.logpdf(x, mu, sigma)))
+    s, loc, scale = stats.lognorm.fit(x, floc=0)
+    out[name + "_lognormal_mu"] = float(math.log(scale))
+    out[name + "_lognormal_sigma"] = float(s)
+    out[name + "_lognormal_loglik"] = float(np.sum(stats.lognorm.logpdf(x, s, scale=scale)))
+    lls = {"weibull": out[name + "_loglik"], "normal": out[name + "_normal_loglik"],
+           "lognormal": out[name + "_lognormal_loglik"]}
+    aics = {k: 2 * 2 - 2 * v for k, v in lls.items()}
+    out[name + "_best"] = min(aics, key=aics.get)
+
+
+wa_m, wa_lam = weibull_refs("weibull_fit_a", weibull_a)
+other_fits("weibull_fit_a", weibull_a)
+weibull_refs("weibull_fit_normal", normal_s)
+other_fits("weibull_fit_normal", normal_s)
+weibull_refs("weibull_fit_lognormal", lognormal_s)
+other_fits("weibull_fit_lognormal", lognormal_s)
+
+# --- Goodness of fit --------------------------------------------------------------------------
+out["ks_fixed_mean"], out["ks_fixed_sigma"] = 10.5, 2.2
+out["ks_normal_fixed"] = float(stats.kstest(normal_s, stats.norm(10.5, 2.2).cdf).statistic)
+out["ks_weibull_fitted"] = float(
+    stats.kstest(weibull_a, stats.weibull_min(wa_m, scale=wa_lam).cdf).statistic)
+out["ad_normal"] = float(stats.anderson(normal_s, "norm").statistic)
+xw = np.sort(weibull_a)
+i = np.arange(1, xw.size + 1)
+logcdf = stats.weibull_min.logcdf(xw, wa_m, scale=wa_lam)
+logsf = stats.weibull_min.logsf(xw, wa_m, scale=wa_lam)
+out["ad_weibull_fitted"] = float(
+    -xw.size - np.sum((2 * i - 1.0) / xw.size * (logcdf + logsf[::-1])))
+
+# --- Two samples ------------------------------------------------------------------------------
+def two_sample(name, x, y):
+    r = stats.mannwhitneyu(x, y, alternative="two-sided", method="asymptotic",
+                           use_continuity=True)
+    n1, n2 = len(x), len(y)
+    out[name + "_u"] = float(r.statistic)
+    out[name + "_u_p"] = float(r.pvalue)
+    out[name + "_cles"] = float(r.statistic / (n1 * n2))
+    out[name + "_rank_biserial"] = float(2 * r.statistic / (n1 * n2) - 1)
+    k = stats.ks_2samp(x, y, alternative="two-sided", method="asymp")
+    out[name + "_ks_d"] = float(k.statistic)
+    out[name + "_ks_p"] = float(k.pvalue)
+    en = n1 * n2 / (n1 + n2)
+    out[name + "_ks_p_limit"] = float(special.kolmogorov(math.sqrt(en) * k.statistic))
+    s1, s2 = np.var(x, ddof=1), np.var(y, ddof=1)
+    pooled = math.sqrt(((n1 - 1) * s1 + (n2 - 1) * s2) / (n1 + n2 - 2))
+    out[name + "_cohen_d"] = float((np.mean(x) - np.mean(y)) / pooled)
+
+
+two_sample("two_weibull", weibull_a, weibull_b)
+two_sample("two_tied", tied_a, tied_b)
+
+# The finite-n Kolmogorov-Smirnov distribution (scipy.stats.kstwo) and its limit (kstwobign).
+ks_cases = []
+for n, d in ((5, 0.3), (5, 0.55), (10, 0.25), (25, 0.12), (25, 0.3), (60, 0.1), (100, 0.15),
+             (140, 0.05), (150, 0.08), (300, 0.06), (300, 0.09)):
+    ks_cases.append({"n": n, "d": d, "sf": float(stats.kstwo.sf(d, n))})
+out["kstwo_cases"] = ks_cases
+kolm = []
+for z in (0.05, 0.3, 0.5, 0.8, 1.0, 1.2, 1.5, 2.0, 3.0, 5.0):
+    kolm.append({"z": z, "sf": float(special.kolmogorov(z)),
+                 "cdf": float(stats.kstwobign.cdf(z))})
+out["kolmogorov_cases"] = kolm
+
+# --- Proportions ------------------------------------------------------------------------------
+wilson = []
+for k, n, level in ((7, 20, 0.95), (0, 15, 0.95), (15, 15, 0.95), (43, 120, 0.9),
+                    (1, 3, 0.99), (250, 1000, 0.95)):
+    ci = stats.binomtest(k, n).proportion_ci(confidence_level=level, method="wilson")
+    wilson.append({"k": k, "n": n, "level": level, "low": float(ci.low), "high": float(ci.high)})
+out["wilson_cases"] = wilson
+
+
+def fisher_tolerance_1e7(a, b, c, d):
+    """Two-sided p-value with the relative tolerance 1 + 1e-7 (R's fisher.test)."""
+    n1, n2, col = a + b, c + d, a + c
+    support = range(max(0, col - n2), min(n1, col) + 1)
+    pmf = stats.hypergeom.pmf(list(support), n1 + n2, n1, col)
+    p_obs = stats.hypergeom.pmf(a, n1 + n2, n1, col)
+    return float(min(1.0, np.sum(pmf[pmf <= p_obs * (1 + 1e-7)])))
+
+
+fisher = []
+for a, b, c, d in ((3, 7, 9, 2), (12, 5, 4, 10), (0, 5, 6, 1), (20, 15, 18, 17), (1, 9, 11, 3),
+                   (8, 2, 1, 5), (5, 5, 5, 5), (40, 10, 25, 25)):
+    r = stats.fisher_exact([[a, b], [c, d]], alternative="two-sided")
+    p7 = fisher_tolerance_1e7(a, b, c, d)
+    assert math.isclose(p7, r.pvalue, rel_tol=1e-12), (a, b, c, d, p7, r.pvalue)
+    odds = float(r.statistic)
+    fisher.append({"a": a, "b": b, "c": c, "d": d, "odds_ratio": odds, "p": float(r.pvalue)})
+out["fisher_cases"] = fisher
+
+out["versions"] = {"scipy": scipy.__version__, "numpy": np.__version__}
+
+
+# --- Writers ----------------------------------------------------------------------------------
+def cxx_double(v):
+    v = float(v)
+    if math.isnan(v):
+        return "nan"
+    if math.isinf(v):
+        return "inf" if v > 0 else "-inf"
+    r = repr(v)
+    if "e" not in r and "." not in r:
+        r += ".0"
+    return r
+
+
+def cxx_field(v):
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, int):
+        return str(v)
+    return cxx_double(v)
+
+
+def json_value(v):
+    if isinstance(v, float) and not math.isfinite(v):
+        return None if math.isnan(v) else ("inf" if v > 0 else "-inf")
+    if isinstance(v, list):
+        return [json_value(e) for e in v]
+    if isinstance(v, dict):
+        return {k: json_value(e) for k, e in v.items()}
+    return v
+
+
+def write_json():
+    with open(HERE / "stats_fixtures.json", "w") as f:
+        f.write("{\n")
+        items = list(out.items())
+        for idx, (k, v) in enumerate(items):
+            sep = "," if idx + 1 < len(items) else ""
+            if isinstance(v, list) and v and isinstance(v[0], dict):
+                f.write(f'  "{k}": [\n')
+                for j, e in enumerate(v):
+                    f.write("    " + json.dumps(json_value(e)) + ("," if j + 1 < len(v) else "")
+                            + "\n")
+                f.write(f"  ]{sep}\n")
+            else:
+                f.write(f'  "{k}": {json.dumps(json_value(v))}{sep}\n')
+        f.write("}\n")
+
+
+STRUCTS = {
+    "kstwo_cases": ("KsCase", [("n", "int"), ("d", "double"), ("sf", "double")]),
+    "kolmogorov_cases": ("KolmogorovCase", [("z", "double"), ("sf", "double"), ("cdf", "double")]),
+    "wilson_cases": ("WilsonCase", [("k", "int"), ("n", "int"), ("level", "double"),
+                                    ("low", "double"), ("high", "double")]),
+    "fisher_cases": ("FisherCase", [("a", "int"), ("b", "int"), ("c", "int"), ("d", "int"),
+                                    ("odds_ratio", "double"), ("p", "double")]),
+}
+
+
+def write_header():
+    lines = [
+        "// Reference values of the statistics library, from SciPy " + scipy.__version__
+        + " and NumPy " + np.__version__ + ".",
+        "// Generated by tests/data/make_stats_fixtures.py (seed " + str(SEED)
+        + ") with stats_fixtures.json:",
+        "// do not edit, re-run the script.",
+        "#pragma once",
+        "",
+        "#include <array>",
+        "#include <limits>",
+        "#include <string_view>",
+        "",
+        "// Laid out by the script, not by clang-format, so that re-running it changes no byte.",
+        "// clang-format off",
+        "namespace cdem::test::fixtures {",
+        "",
+        "inline constexpr double nan = std::numeric_limits<double>::quiet_NaN();",
+        "inline constexpr double inf = std::numeric_limits<double>::infinity();",
+        "",
+    ]
+    for sname, fields in STRUCTS.values():
+        lines.append(f"struct {sname} {{")
+        for fname, ftype in fields:
+            lines.append(f"    {ftype} {fname};")
+        lines.append("};")
+        lines.append("")
+    for k, v in out.items():
+        if k == "versions":
+            continue
+        if k in STRUCTS:
+            sname, fields = STRUCTS[k]
+            lines.append(f"inline constexpr std::array<{sname}, {len(v)}> {k}{{{{")
+            for e in v:
+                lines.append("    {" + ", ".join(cxx_field(e[f]) for f, _ in fields) + "},")
+            lines.append("}};")
+        elif isinstance(v, list):
+            lines.append(f"inline constexpr std::array<double, {len(v)}> {k}{{")
+            line = "   "
+            for e in v:
+                item = " " + cxx_double(e) + ","
+                if len(line) + len(item) > 100:
+                    lines.append(line)
+                    line = "   "
+                line += item
+            lines.append(line)
+            lines.append("};")
+        elif isinstance(v, str):
+            lines.append(f'inline constexpr std::string_view {k} = "{v}";')
+        elif isinstance(v, int):
+            lines.append(f"inline constexpr long long {k} = {v};")
+        else:
+            lines.append(f"inline constexpr double {k} = {cxx_double(v)};")
+    lines += ["", "} // namespace cdem::test::fixtures", "// clang-format on", ""]
+    (HERE / "stats_fixtures.hpp").write_text("\n".join(lines))
+
+
+write_json()
+write_header()
+print("wrote", HERE / "stats_fixtures.json", "and", HERE / "stats_fixtures.hpp")
