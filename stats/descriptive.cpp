@@ -11,7 +11,11 @@ namespace {
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 
+// A sorted copy; NaN would break the ordering that std::sort needs, so it is refused.
 std::vector<double> sorted_copy(std::span<const double> sample) {
+    for (const double x : sample)
+        if (std::isnan(x))
+            throw std::invalid_argument("a sample to sort holds NaN (drop_nan() first)");
     std::vector<double> s(sample.begin(), sample.end());
     std::sort(s.begin(), s.end());
     return s;

@@ -34,8 +34,8 @@ double skewness(std::span<const double> sample);
 // The p-quantile (0 ≤ p ≤ 1) of a sample, numpy.quantile's default "linear" method (Hyndman &
 // Fan 1996, type 7): h = (n − 1) p, Q = x₍⌊h⌋₎ + (h − ⌊h⌋) (x₍⌊h⌋+1₎ − x₍⌊h⌋₎) on the sorted
 // sample, the interpolation written as numpy writes it (from the upper neighbour when the
-// weight is ≥ ½) so the result is numpy's to the last bit. The sample must hold no NaN;
-// throws std::invalid_argument when it is empty or p is outside [0, 1].
+// weight is ≥ ½) so the result is numpy's to the last bit. Throws std::invalid_argument when
+// the sample is empty or holds NaN, or p is outside [0, 1].
 double quantile(std::span<const double> sample, double p);
 
 // quantile() of a sample already sorted in ascending order (no copy, no sort).
@@ -63,7 +63,7 @@ struct Summary {
 Summary summarise(std::span<const double> sample);
 
 // Empirical CDF: the distinct values x in ascending order and F(x) = #{xᵢ ≤ x} / n, the height
-// of the step at each x (ties make one step). The sample must hold no NaN.
+// of the step at each x (ties make one step). Throws std::invalid_argument on NaN.
 struct Ecdf {
     std::vector<double> x;
     std::vector<double> f;

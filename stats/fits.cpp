@@ -87,8 +87,11 @@ WeibullFit weibull_fit(std::span<const double> sample, double level) {
     if (!(g(lo, nullptr) < 0.0 && g(hi, nullptr) > 0.0))
         throw std::runtime_error("weibull_fit: could not bracket the modulus");
 
+    // Newton converges in a handful of steps (4 to 8 on the samples of the tests); the bound is
+    // only a guard, since bisection alone would reach machine precision within 200.
     int iterations = 0;
-    for (; iterations < 200; ++iterations) {
+    while (iterations < 200) {
+        ++iterations;
         double slope = 0.0;
         const double value = g(m, &slope);
         if (value == 0.0)
@@ -110,7 +113,7 @@ WeibullFit weibull_fit(std::span<const double> sample, double level) {
     WeibullFit fit;
     fit.n = count;
     fit.level = level;
-    fit.iterations = iterations + 1;
+    fit.iterations = iterations;
     fit.modulus = m;
     const PowerSums s = power_sums(log_y, m);
     fit.scale = x_max * std::pow(s.s0 / n, 1.0 / m);

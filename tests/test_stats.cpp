@@ -126,6 +126,8 @@ TEST(Descriptive, SmallSamplesGiveNanWhereUndefined) {
     EXPECT_TRUE(std::isnan(skewness(std::vector<double>{2.0, 2.0, 2.0, 2.0})));
     EXPECT_THROW(quantile(std::vector<double>{}, 0.5), std::invalid_argument);
     EXPECT_THROW(quantile(std::vector<double>{1.0}, 1.5), std::invalid_argument);
+    EXPECT_THROW(quantile(std::vector<double>{1.0, fx::nan}, 0.5), std::invalid_argument);
+    EXPECT_THROW(ecdf(std::vector<double>{fx::nan}), std::invalid_argument);
 }
 
 // numpy.quantile (method "linear") at p = 0, 0.01, 0.1, 1/3, 0.5, 0.9, 0.975, 1: exact.
