@@ -234,8 +234,8 @@ TEST(Bootstrap, BcaAgreesWithTheTIntervalOnALargeNormalSample) {
 // x̄ ± 1.96 σ̂/√n with σ̂ the ddof-0 deviation: coverage ≈ P(|t₂₉| < 1.96 √(29/30)) = 0.936.
 // Binomial error with 2000 repetitions: sd 0.0055, so 0.92 is 2.96 sd below and 0.98 is 8 sd
 // above; a correct implementation fails with another CDEM_TEST_SEED about once in 550 (SciPy's
-// binom). (With the 400 repetitions first planned the sd would be 0.012 and 0.92 only 1.3 sd
-// away: a failure for one seed in 12.)
+// binom). With 400 repetitions the sd would be 0.012 and 0.92 only 1.3 sd away: a failure for
+// one seed in 12. 2000 × 999 resamples take ~2.5 s optimised, ~22 s under the sanitizers.
 TEST(Bootstrap, PercentileIntervalCoversTheMeanOfANormalSample) {
     const std::uint64_t seed = cdem::test::test_seed(20240612);
     constexpr int repetitions = 2000;
