@@ -281,6 +281,22 @@ std::string read_string_attribute(hid_t object, const std::string& name) {
     return value;
 }
 
+std::vector<std::string> read_string_array_attribute(hid_t object, const std::string& name) {
+    Handle a(H5Aopen(object, name.c_str(), H5P_DEFAULT), H5Aclose, "open attribute " + name);
+    Handle space(H5Aget_space(a.id()), H5Sclose, "read the dataspace of attribute " + name);
+    const hssize_t n = H5Sget_simple_extent_npoints(space.id());
+    std::vector<char*> texts(static_cast<std::size_t>(n), nullptr);
+    const Handle type = variable_string_type();
+    if (n > 0)
+        checked_status(H5Aread(a.id(), type.id(), texts.data()), "read attribute " + name);
+    std::vector<std::string> out;
+    for (char* t : texts) {
+        out.emplace_back(t ? t : "");
+        H5free_memory(t);
+    }
+    return out;
+}
+
 double read_double_attribute(hid_t object, const std::string& name) {
     Handle a(H5Aopen(object, name.c_str(), H5P_DEFAULT), H5Aclose, "open attribute " + name);
     double v = 0.0;

@@ -72,6 +72,7 @@ std::vector<std::string> link_names(hid_t group);
 bool exists(hid_t parent, const std::string& path);
 Handle open_group(hid_t parent, const std::string& path);
 std::string read_string_attribute(hid_t object, const std::string& name);
+std::vector<std::string> read_string_array_attribute(hid_t object, const std::string& name);
 double read_double_attribute(hid_t object, const std::string& name);
 std::int64_t read_int_attribute(hid_t object, const std::string& name);
 

@@ -109,22 +109,8 @@ struct Ragged {
                     c.reals.insert(c.reals.end(), v.begin(), v.end());
                 }
             }
-            if (kind_names.empty() && H5Aexists(g.id(), "kind_names") > 0) {
-                // a short list of strings, read through the generic string-attribute reader
-                const Handle a(H5Aopen(g.id(), "kind_names", H5P_DEFAULT), H5Aclose,
-                               "open kind_names");
-                const Handle space(H5Aget_space(a.id()), H5Sclose, "kind_names space");
-                const auto n = static_cast<std::size_t>(H5Sget_simple_extent_npoints(space.id()));
-                Handle type(H5Tcopy(H5T_C_S1), H5Tclose, "string type");
-                H5Tset_size(type.id(), H5T_VARIABLE);
-                H5Tset_cset(type.id(), H5T_CSET_UTF8);
-                std::vector<char*> texts(n, nullptr);
-                if (H5Aread(a.id(), type.id(), texts.data()) >= 0)
-                    for (char* t : texts) {
-                        kind_names.emplace_back(t ? t : "");
-                        H5free_memory(t);
-                    }
-            }
+            if (kind_names.empty() && H5Aexists(g.id(), "kind_names") > 0)
+                kind_names = h5::read_string_array_attribute(g.id(), "kind_names");
         }
         offsets.push_back(offsets.back() + rows);
     }

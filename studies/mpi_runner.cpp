@@ -81,10 +81,8 @@ StudyOutcome run_study_mpi(const ResolvedStudy& study, const std::filesystem::pa
         static_cast<std::int64_t>(study.cells.size()) * study.definition.realisations;
     if (rank == 0) {
         const std::vector<WorkItem> work = pending(study, dir, options.shard, options.shards);
-        std::int64_t in_shard = 0;
-        for (std::int64_t g = 0; g < out.realisations; ++g)
-            in_shard += g % options.shards == options.shard;
-        out.already = in_shard - static_cast<std::int64_t>(work.size());
+        out.already = shard_size(study, options.shard, options.shards) -
+                      static_cast<std::int64_t>(work.size());
         // The pending list to every worker: the same order, so an index names the same item.
         std::vector<std::int64_t> flat;
         for (const WorkItem& w : work) {

@@ -156,6 +156,12 @@ std::vector<WorkItem> pending(const ResolvedStudy& study, const fs::path& dir, i
     return out;
 }
 
+std::int64_t shard_size(const ResolvedStudy& study, int shard, int shards) {
+    const std::int64_t total =
+        static_cast<std::int64_t>(study.cells.size()) * study.definition.realisations;
+    return total / shards + (shard < total % shards ? 1 : 0);
+}
+
 io::RecordStamp run_realisation(const ResolvedStudy& study, const WorkItem& item,
                                 const fs::path& dir) {
     const Cell& cell = study.cells[item.cell];
@@ -219,10 +225,8 @@ StudyOutcome run_study(const ResolvedStudy& study, const fs::path& dir, const Ru
     out.realisations =
         static_cast<std::int64_t>(study.cells.size()) * study.definition.realisations;
     const std::vector<WorkItem> work = pending(study, dir, options.shard, options.shards);
-    std::int64_t in_shard = 0;
-    for (std::int64_t g = 0; g < out.realisations; ++g)
-        in_shard += g % options.shards == options.shard;
-    out.already = in_shard - static_cast<std::int64_t>(work.size());
+    out.already =
+        shard_size(study, options.shard, options.shards) - static_cast<std::int64_t>(work.size());
     int threads = options.threads > 0 ? options.threads
                                       : static_cast<int>(std::thread::hardware_concurrency());
     threads = std::max(1, std::min<int>(threads, static_cast<int>(work.size())));

@@ -63,6 +63,9 @@ ResolvedStudy read_folder(const std::filesystem::path& dir);
 std::vector<WorkItem> pending(const ResolvedStudy& study, const std::filesystem::path& dir,
                               int shard = 0, int shards = 1);
 
+// How many of the study's realisations fall in shard k of n (global index % n == k).
+std::int64_t shard_size(const ResolvedStudy& study, int shard, int shards);
+
 // Runs one realisation and writes its record. Never throws for the realisation's own failures
 // (bad layout, instability, time limit, any exception): they are recorded with their status and
 // message. Throws only when the record cannot be written.

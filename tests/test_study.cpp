@@ -169,6 +169,8 @@ TEST(StudyFolder, PendingSkipsValidRecordsAndSetsAsideDamagedOnes) {
     prepare_folder(s, dir, false);
     EXPECT_EQ(pending(s, dir).size(), 8u);
     EXPECT_EQ(pending(s, dir, 1, 3).size(), 3u); // global ids 1, 4, 7
+    for (int k = 0; k < 3; ++k)
+        EXPECT_EQ(shard_size(s, k, 3), static_cast<std::int64_t>(pending(s, dir, k, 3).size()));
     // A realisation of the impossible variant: quick, and recorded as an error.
     const cdem::io::RecordStamp stamp = run_realisation(s, {1, 0}, dir);
     EXPECT_EQ(stamp.status, "error");
