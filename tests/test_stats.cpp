@@ -4,12 +4,17 @@
 // every comparison prints its deviation ("[ deviation]" lines). Randomised tests print their
 // seed and take another from CDEM_TEST_SEED.
 #include "stats/bootstrap.hpp"
+#include "stats/circular.hpp"
 #include "stats/compare.hpp"
+#include "stats/convergence.hpp"
+#include "stats/damage_map.hpp"
 #include "stats/descriptive.hpp"
+#include "stats/envelope.hpp"
 #include "stats/fits.hpp"
 #include "stats/goodness.hpp"
 #include "stats/kolmogorov.hpp"
 #include "stats/proportions.hpp"
+#include "stats/variance.hpp"
 
 #include "data/stats_fixtures.hpp"
 #include "test_seed.hpp"
@@ -18,6 +23,7 @@
 #include <boost/math/distributions/students_t.hpp>
 #include <boost/random/mersenne_twister.hpp>
 #include <boost/random/normal_distribution.hpp>
+#include <boost/random/uniform_real_distribution.hpp>
 #include <boost/random/weibull_distribution.hpp>
 
 #include <gtest/gtest.h>
@@ -526,4 +532,437 @@ TEST(Proportions, FisherExactMatchesScipy) {
     EXPECT_TRUE(std::isnan(empty.odds_ratio));
     EXPECT_EQ(empty.p_value, 1.0);
     EXPECT_EQ(fisher_exact(3, 0, 0, 4).odds_ratio, fx::inf);
+}
+
+// --- Circular statistics ----------------------------------------------------------------------
+
+namespace {
+
+template <std::size_t N>
+std::vector<std::int64_t> int_vec(const std::array<double, N>& a) {
+    std::vector<std::int64_t> v;
+    for (const double x : a)
+        v.push_back(static_cast<std::int64_t>(x));
+    return v;
+}
+
+} // namespace
+
+// scipy.stats.circmean/circstd(high=P, low=0) and directional_stats' mean resultant length on
+// directions (period 360, angles beyond [0, 360)), axial orientations wrapping at 180 (period
+// 180) and a sample with NaN. The mean modulo P (circmean gives [0, P)): 1e-12° absolute. R̄:
+// 1e-13 relative (SciPy averages the unit vectors with NumPy's pairwise sums, and normalises
+// them; the sums of 40 cosines cancel to R̄ ~ 0.7, so ~n ulps). circstd: 1e-12 relative
+// (√(−2 ln R̄) amplifies R̄'s error by 1/(2 |ln R̄|) ≤ 2 here). Rayleigh z: 1e-13; p (the formula
+// in the script, SciPy 1.10 having no Rayleigh test): 1e-11 relative, since p = e^{−(…)} with an
+// exponent of ~20 built from 4 R_n² ~ 3000 and n ~ 40: an error of 1e-13 in R̄ moves it by
+// ~4 R_n² 1e-13 / √(…) ~ 1e-11.
+TEST(Circular, MatchesScipy) {
+    struct Case {
+        const char* name;
+        std::vector<double> a;
+        double period;
+        long long n;
+        double mean, std, r, z, p;
+    };
+    const Case cases[] = {
+        {"directions", vec(fx::circ_dir), 360.0, fx::circ_dir_n, fx::circ_dir_mean,
+         fx::circ_dir_std, fx::circ_dir_r, fx::circ_dir_z, fx::circ_dir_p},
+        {"axial", vec(fx::circ_axial), 180.0, fx::circ_axial_n, fx::circ_axial_mean,
+         fx::circ_axial_std, fx::circ_axial_r, fx::circ_axial_z, fx::circ_axial_p},
+        {"with NaN", vec(fx::circ_nan), 360.0, fx::circ_nan_n, fx::circ_nan_mean, fx::circ_nan_std,
+         fx::circ_nan_r, fx::circ_nan_z, fx::circ_nan_p},
+    };
+    for (const Case& c : cases) {
+        const std::string n = std::string("circular ") + c.name;
+        const CircularSummary s = circular_summary(c.a, c.period);
+        EXPECT_EQ(s.n, static_cast<std::size_t>(c.n)) << n;
+        EXPECT_GT(s.mean_direction, -0.5 * c.period) << n;
+        EXPECT_LE(s.mean_direction, 0.5 * c.period) << n;
+        const double off = std::remainder(s.mean_direction - c.mean, c.period);
+        expect_close(n + " mean direction (mod P)", c.mean + off, c.mean, 0.0, 1e-12);
+        expect_close(n + " resultant length", s.resultant_length, c.r, 1e-13);
+        expect_close(n + " circular std", s.circular_std, c.std, 1e-12);
+        expect_close(n + " Rayleigh z", s.rayleigh_z, c.z, 1e-13);
+        expect_close(n + " Rayleigh p", s.rayleigh_p, c.p, 1e-11);
+    }
+}
+
+// Small cases by hand (1e-12° / 1e-15: a few roundings of cos, sin and atan2). Axial 170° and
+// 10° average to 0° (the wrap), not 90°; the direction −180° comes out +180° (atan2 gives −π,
+// the range is (−P/2, P/2]); identical angles give R̄ = 1, std ~0; empty and all-NaN samples
+// give n = 0 and NaN; a non-positive period is refused.
+TEST(Circular, HandCases) {
+    const CircularSummary wrap = circular_summary(std::vector<double>{170.0, 10.0}, 180.0);
+    expect_close("axial 170/10 mean", wrap.mean_direction, 0.0, 0.0, 1e-12);
+    expect_close("axial 170/10 R", wrap.resultant_length, std::cos(20.0 * std::acos(-1.0) / 180.0),
+                 1e-15);
+    const CircularSummary half = circular_summary(std::vector<double>{-180.0}, 360.0);
+    EXPECT_EQ(half.mean_direction, 180.0);
+    const CircularSummary same = circular_summary(std::vector<double>{30.0, 30.0, 30.0}, 360.0);
+    expect_close("identical angles mean", same.mean_direction, 30.0, 1e-15);
+    EXPECT_LE(same.resultant_length, 1.0);
+    EXPECT_LT(same.circular_std, 1e-6);
+    const CircularSummary opposite = circular_summary(std::vector<double>{0.0, 180.0}, 360.0);
+    EXPECT_LT(opposite.resultant_length, 1e-15);
+    expect_close("opposite angles Rayleigh p", opposite.rayleigh_p, 1.0, 1e-12);
+    for (const auto& empty : {std::vector<double>{}, std::vector<double>{fx::nan, fx::nan}}) {
+        const CircularSummary e = circular_summary(empty, 360.0);
+        EXPECT_EQ(e.n, 0u);
+        EXPECT_TRUE(std::isnan(e.mean_direction) && std::isnan(e.resultant_length) &&
+                    std::isnan(e.circular_std) && std::isnan(e.rayleigh_p));
+    }
+    EXPECT_THROW(circular_summary(std::vector<double>{1.0}, 0.0), std::invalid_argument);
+    EXPECT_THROW(circular_summary(std::vector<double>{1.0}, fx::nan), std::invalid_argument);
+}
+
+// Rayleigh p-values of uniform angles (30 per sample, Boost.Random) over 3000 seeded
+// repetitions: the fraction below 0.05 within 0.05 ± 0.015 and below 0.5 within 0.5 ± 0.035.
+// Binomial sd 0.0040 and 0.0091, so both bounds are ~3.8 sd: a correct implementation fails with
+// another seed about once in 3000 (per bound pair); the approximation's own error is smaller
+// (2 × 10⁵ NumPy repetitions at n = 30 gave 0.0507 and 0.5011). A concentrated sample (50
+// angles, normal around 30° with sd 10°) gives p < 10⁻¹⁵ and a mean within 6° of 30° (its
+// standard error is 10°/√50 = 1.4°, so 4.2 of them).
+TEST(Circular, RayleighIsUniformUnderUniformityAndSmallForAConcentratedSample) {
+    const std::uint64_t seed = cdem::test::test_seed(20240620);
+    boost::random::mt19937_64 engine(seed);
+    boost::random::uniform_real_distribution<double> angle(0.0, 360.0);
+    constexpr int repetitions = 3000;
+    int below_05 = 0, below_50 = 0;
+    std::vector<double> a(30);
+    for (int r = 0; r < repetitions; ++r) {
+        for (double& v : a)
+            v = angle(engine);
+        const double p = circular_summary(a, 360.0).rayleigh_p;
+        below_05 += p < 0.05 ? 1 : 0;
+        below_50 += p < 0.5 ? 1 : 0;
+    }
+    const double f05 = static_cast<double>(below_05) / repetitions;
+    const double f50 = static_cast<double>(below_50) / repetitions;
+    std::cout << "[ rayleigh ] fraction of p < 0.05: " << f05 << ", of p < 0.5: " << f50 << "\n";
+    expect_close("Rayleigh size at 0.05", f05, 0.05, 0.0, 0.015);
+    expect_close("Rayleigh size at 0.5", f50, 0.5, 0.0, 0.035);
+    const std::vector<double> concentrated = normal_sample(50, 30.0, 10.0, seed + 1);
+    const CircularSummary c = circular_summary(concentrated, 360.0);
+    std::cout << "[ rayleigh ] concentrated: mean " << c.mean_direction << ", R "
+              << c.resultant_length << ", p " << c.rayleigh_p << "\n";
+    EXPECT_LT(c.rayleigh_p, 1e-15);
+    expect_close("concentrated mean direction", c.mean_direction, 30.0, 0.0, 6.0);
+}
+
+// --- Convergence ------------------------------------------------------------------------------
+
+// scipy.stats.t.interval(0.9, n − 1, mean, std/√n) on every prefix of a sample of 30 with 2 NaN.
+// The mean: 1e-13 relative (NumPy sums with eight accumulators, here left to right). The bounds
+// against the same interval with the t quantile solved to 40 digits (mpmath, in the script):
+// 1e-12 relative (Welford's variance against NumPy's two passes, ~1e-15, on a half-width ~10 %
+// of the mean; Boost's quantile is good to an ulp or so). Against SciPy's own bounds: 3e-9 of
+// the half-width plus 1e-12 relative, since SciPy 1.10's t quantile (Cephes' stdtrit) is off by
+// up to 2.3e-9 relative at 4 degrees of freedom (the script checks it against mpmath).
+TEST(Convergence, RunningMeanMatchesScipyTInterval) {
+    const std::vector<ConvergencePoint> points = running_mean_ci(fx::conv_sample, fx::conv_level);
+    ASSERT_EQ(points.size(), fx::conv_mean.size());
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        const std::string n = "running mean n=" + std::to_string(points[i].n);
+        EXPECT_EQ(points[i].n, i + 2);
+        expect_close(n + " mean", points[i].mean, fx::conv_mean[i], 1e-13);
+        expect_close(n + " low (exact t)", points[i].low, fx::conv_low_exact[i], 1e-12);
+        expect_close(n + " high (exact t)", points[i].high, fx::conv_high_exact[i], 1e-12);
+        const double half = 0.5 * (fx::conv_high[i] - fx::conv_low[i]);
+        expect_close(n + " low (scipy)", points[i].low, fx::conv_low[i], 1e-12, 3e-9 * half);
+        expect_close(n + " high (scipy)", points[i].high, fx::conv_high[i], 1e-12, 3e-9 * half);
+    }
+    // The running mean is mean() of the prefix, bit for bit.
+    const std::vector<double> kept = drop_nan(fx::conv_sample);
+    EXPECT_EQ(points.back().mean, mean(kept));
+    EXPECT_TRUE(running_mean_ci(std::vector<double>{1.0, fx::nan}, 0.9).empty());
+    EXPECT_THROW(running_mean_ci(kept, 1.0), std::invalid_argument);
+}
+
+// Against a brute-force search over n with scipy.stats.t.ppf (9 cases, n from 2 to 13 614):
+// exact. In the cases the condition misses at n − 1 and holds at n by ≥ 10⁻⁶ relative, far
+// beyond the ≤ 2.3e-9 by which SciPy's t quantile is off. Checked here with Boost as well.
+TEST(Convergence, RealisationsNeededMatchesBruteForce) {
+    for (const auto& c : fx::needed_cases) {
+        const std::size_t n = realisations_needed(c.mean, c.std, c.rel, c.level);
+        EXPECT_EQ(n, static_cast<std::size_t>(c.n))
+            << "mean " << c.mean << " std " << c.std << " rel " << c.rel << " level " << c.level;
+        const auto half = [&](double m) {
+            return boost::math::quantile(boost::math::students_t_distribution<double>(m - 1.0),
+                                         0.5 + 0.5 * c.level) *
+                   c.std / std::sqrt(m);
+        };
+        EXPECT_LE(half(static_cast<double>(n)), c.rel * std::abs(c.mean));
+        if (n > 2) {
+            EXPECT_GT(half(static_cast<double>(n - 1)), c.rel * std::abs(c.mean));
+        }
+    }
+    EXPECT_EQ(realisations_needed(0.0, 1.0, 0.1, 0.95), 0u);
+    EXPECT_EQ(realisations_needed(fx::nan, 1.0, 0.1, 0.95), 0u);
+    EXPECT_EQ(realisations_needed(1.0, -1.0, 0.1, 0.95), 0u);
+    EXPECT_EQ(realisations_needed(1.0, 1.0, 0.0, 0.95), 0u);
+    EXPECT_EQ(realisations_needed(1.0, 1.0, 0.1, 1.0), 0u);
+    EXPECT_EQ(realisations_needed(1.0, 0.0, 0.1, 0.95), 2u);
+    EXPECT_EQ(realisations_needed(1.0, 1.0, 1e-9, 0.95), 0u); // ~4 × 10¹⁸ > 2⁵³
+}
+
+// --- Variance components ----------------------------------------------------------------------
+
+// An unbalanced nested sample (7 layouts of 3 to 9 packings, labels out of order, values
+// interleaved, one NaN): F and p against scipy.stats.f_oneway, the components against their
+// formulas in NumPy. n₀: 1e-14 (a few divisions); mean squares, components, F: 1e-12 relative
+// (sums in another order, with the cancellation of MSB − MSW ~ ×2); p: 1e-12 relative (Boost's
+// incomplete beta against Cephes').
+TEST(Variance, MatchesFOnewayAndTheFormulas) {
+    const std::vector<std::int64_t> g = int_vec(fx::var_groups);
+    const VarianceComponents v = nested_variance(fx::var_values, g);
+    EXPECT_EQ(v.groups, static_cast<std::size_t>(fx::var_k));
+    EXPECT_EQ(v.n, static_cast<std::size_t>(fx::var_n));
+    expect_close("variance n0", v.n0, fx::var_n0, 1e-14);
+    expect_close("variance MSB", v.mean_square_between, fx::var_msb, 1e-12);
+    expect_close("variance MSW", v.mean_square_within, fx::var_msw, 1e-12);
+    expect_close("variance between", v.between, fx::var_between, 1e-12);
+    expect_close("variance within", v.within, fx::var_within, 1e-12);
+    expect_close("variance share between", v.share_between, fx::var_share_between, 1e-12);
+    expect_close("variance share within", v.share_within, 1.0 - fx::var_share_between, 1e-12);
+    expect_close("variance F", v.f_statistic, fx::var_f, 1e-12);
+    expect_close("variance p", v.p_value, fx::var_p, 1e-12);
+    // Other labels for the same layouts: the same components.
+    std::vector<std::int64_t> relabelled = g;
+    for (auto& label : relabelled)
+        label = -7 * label + 1000;
+    const VarianceComponents r = nested_variance(fx::var_values, relabelled);
+    EXPECT_EQ(r.between, v.between);
+    EXPECT_EQ(r.p_value, v.p_value);
+}
+
+TEST(Variance, DegenerateDesigns) {
+    const std::vector<double> x{1.0, 2.0, 3.0, 4.0};
+    EXPECT_THROW(nested_variance(x, std::vector<std::int64_t>{1, 1, 2}), std::invalid_argument);
+    const VarianceComponents one = nested_variance(x, std::vector<std::int64_t>{5, 5, 5, 5});
+    EXPECT_EQ(one.groups, 1u);
+    EXPECT_EQ(one.n, 4u);
+    EXPECT_TRUE(std::isnan(one.between) && std::isnan(one.within) && std::isnan(one.p_value));
+    const VarianceComponents singletons =
+        nested_variance(x, std::vector<std::int64_t>{1, 2, 3, 4}); // N = k
+    EXPECT_TRUE(std::isnan(singletons.within) && std::isnan(singletons.f_statistic));
+    // No scatter within layouts: F = inf, p = 0, all the variance between.
+    const VarianceComponents exact = nested_variance(std::vector<double>{1.0, 1.0, 3.0, 3.0},
+                                                     std::vector<std::int64_t>{1, 1, 2, 2});
+    EXPECT_EQ(exact.within, 0.0);
+    EXPECT_EQ(exact.f_statistic, fx::inf);
+    EXPECT_EQ(exact.p_value, 0.0);
+    EXPECT_EQ(exact.share_between, 1.0);
+    // Equal layout means: MSB = 0 < MSW, σ²_layout truncated at 0, p = 1.
+    const VarianceComponents none = nested_variance(std::vector<double>{1.0, 3.0, 1.0, 3.0},
+                                                    std::vector<std::int64_t>{1, 1, 2, 2});
+    EXPECT_EQ(none.between, 0.0);
+    EXPECT_EQ(none.share_within, 1.0);
+    EXPECT_EQ(none.p_value, 1.0);
+}
+
+// 1000 layouts × 10 packings drawn with σ²_layout = 4, σ²_packing = 1 (Boost.Random normal):
+// the estimates within 4 standard errors. For a balanced design Var(MSB) = 2 (n σ²_layout +
+// σ²_packing)² / (k − 1), so sd(σ̂²_layout) ≈ √(2 · 41² / 999) / 10 = 0.18 (tolerance 0.73), and
+// sd(MSW) = σ²_packing √(2 / (N − k)) = 0.015 (tolerance 0.06); the intraclass correlation 0.8
+// within 0.03 (its delta-method sd is ~0.008).
+TEST(Variance, RecoversKnownComponents) {
+    const std::uint64_t seed = cdem::test::test_seed(20240621);
+    boost::random::mt19937_64 engine(seed);
+    boost::random::normal_distribution<double> layout(0.0, 2.0), packing(0.0, 1.0);
+    std::vector<double> x;
+    std::vector<std::int64_t> g;
+    for (int i = 0; i < 1000; ++i) {
+        const double a = 50.0 + layout(engine);
+        for (int j = 0; j < 10; ++j) {
+            x.push_back(a + packing(engine));
+            g.push_back(i);
+        }
+    }
+    const VarianceComponents v = nested_variance(x, g);
+    std::cout << "[ variance ] between " << v.between << ", within " << v.within << ", share "
+              << v.share_between << ", F " << v.f_statistic << "\n";
+    EXPECT_EQ(v.n0, 10.0);
+    expect_close("recovered sigma2 layout", v.between, 4.0, 0.0, 0.73);
+    expect_close("recovered sigma2 packing", v.within, 1.0, 0.0, 0.06);
+    expect_close("recovered intraclass correlation", v.share_between, 0.8, 0.0, 0.03);
+    EXPECT_LT(v.p_value, 1e-12);
+}
+
+// --- Damage maps ------------------------------------------------------------------------------
+
+// rows = ceil(height/cell), a quotient within 1e-9 of an integer taken as that integer.
+TEST(DamageMap, GridSizes) {
+    const MapGrid a = map_grid(-1.0, 0.5, 4.0, 2.5, 8);
+    EXPECT_EQ(a.cell, 0.5);
+    EXPECT_EQ(a.rows, 5u);
+    EXPECT_EQ(a.columns, 8u);
+    EXPECT_EQ(a.x0, -1.0);
+    EXPECT_EQ(a.y0, 0.5);
+    EXPECT_EQ(map_grid(0.0, 0.0, 0.3, 0.3, 3).rows, 3u); // 0.3/(0.3/3) = 3.0000000000000004
+    EXPECT_EQ(map_grid(0.0, 0.0, 1.0, 0.8, 4).rows, 4u); // 3.2 cells: the last one sticks out
+    EXPECT_EQ(map_grid(0.0, 0.0, 1.0, 1e-6, 4).rows, 1u);
+    EXPECT_THROW(map_grid(0.0, 0.0, 1.0, 1.0, 0), std::invalid_argument);
+    EXPECT_THROW(map_grid(0.0, 0.0, -1.0, 1.0, 2), std::invalid_argument);
+    EXPECT_THROW(map_grid(0.0, 0.0, 1.0, 0.0, 2), std::invalid_argument);
+}
+
+// A 2 × 2 grid of unit cells over [0, 2]², three realisations, fractions exact (k/3):
+// realisation 0 puts a point on the inner edge x = 1 (the right cell) and one on the far corner
+// (2, 2), which clamps into the last cell; realisation 1 puts two points in one cell (counted
+// once), one in realisation 0's cell, and three outside or NaN (ignored); realisation 2 has none.
+TEST(DamageMap, HandCases) {
+    const MapGrid grid = map_grid(0.0, 0.0, 2.0, 2.0, 2);
+    const std::vector<double> xy{
+        1.0, 0.5, 2.0, 2.0,                                                 // realisation 0
+        0.2, 0.2, 0.3, 0.3, 1.5, 0.5, -0.1, 0.5, 2.0001, 1.0, fx::nan, 1.0, // realisation 1
+    };
+    const std::vector<std::int64_t> offsets{0, 2, 8, 8};
+    const xt::xtensor<double, 2> p = damage_probability(xy, offsets, grid);
+    ASSERT_EQ(p.shape(0), 2u);
+    ASSERT_EQ(p.shape(1), 2u);
+    EXPECT_EQ(p(0, 0), 1.0 / 3.0);
+    EXPECT_EQ(p(0, 1), 2.0 / 3.0);
+    EXPECT_EQ(p(1, 0), 0.0);
+    EXPECT_EQ(p(1, 1), 1.0 / 3.0);
+    // On an inner y edge: the upper row.
+    const xt::xtensor<double, 2> up =
+        damage_probability(std::vector<double>{0.5, 1.0}, std::vector<std::int64_t>{0, 1}, grid);
+    EXPECT_EQ(up(1, 0), 1.0);
+    EXPECT_EQ(up(0, 0), 0.0);
+    // No realisations: NaN everywhere.
+    const xt::xtensor<double, 2> none =
+        damage_probability(std::vector<double>{}, std::vector<std::int64_t>{0}, grid);
+    EXPECT_TRUE(std::isnan(none(0, 0)) && std::isnan(none(1, 1)));
+    // Inconsistent layouts.
+    EXPECT_THROW(damage_probability(xy, std::vector<std::int64_t>{0, 2, 7}, grid),
+                 std::invalid_argument);
+    EXPECT_THROW(damage_probability(xy, std::vector<std::int64_t>{0, 5, 2, 8}, grid),
+                 std::invalid_argument);
+    EXPECT_THROW(damage_probability(xy, std::vector<std::int64_t>{1, 8}, grid),
+                 std::invalid_argument);
+    EXPECT_THROW(damage_probability(xy, std::vector<std::int64_t>{}, grid), std::invalid_argument);
+    EXPECT_THROW(
+        damage_probability(std::vector<double>{1.0}, std::vector<std::int64_t>{0, 0}, grid),
+        std::invalid_argument);
+}
+
+// 12 seeded realisations of 0 to 30 points, a third on multiples of 0.25 (cell edges of the
+// first grid), some outside both grids: per realisation numpy.histogram2d(...) > 0, averaged
+// (transposed to rows × columns). Exact: the same edges x0 + i·cell, the same binning rule, the
+// same k/12. The second grid's cell 3/7 has inexact edges.
+TEST(DamageMap, MatchesHistogram2d) {
+    const std::vector<std::int64_t> offsets = int_vec(fx::map_offsets);
+    struct Case {
+        const char* name;
+        std::vector<double> grid, p;
+        long long rows;
+        double cell;
+    };
+    const Case cases[] = {
+        {"map a", vec(fx::map_a_grid), vec(fx::map_a_p), fx::map_a_rows, fx::map_a_cell},
+        {"map b", vec(fx::map_b_grid), vec(fx::map_b_p), fx::map_b_rows, fx::map_b_cell},
+    };
+    for (const Case& c : cases) {
+        const MapGrid grid = map_grid(c.grid[0], c.grid[1], c.grid[2], c.grid[3],
+                                      static_cast<std::size_t>(c.grid[4]));
+        EXPECT_EQ(grid.rows, static_cast<std::size_t>(c.rows)) << c.name;
+        EXPECT_EQ(grid.cell, c.cell) << c.name;
+        const xt::xtensor<double, 2> p = damage_probability(fx::map_xy, offsets, grid);
+        ASSERT_EQ(p.size(), c.p.size()) << c.name;
+        int differ = 0;
+        double total = 0.0;
+        for (std::size_t i = 0; i < c.p.size(); ++i) {
+            differ += p.data()[i] == c.p[i] ? 0 : 1;
+            total += p.data()[i];
+        }
+        std::cout << "[ map      ] " << c.name << ": " << grid.rows << " x " << grid.columns
+                  << " cells, mean probability " << total / static_cast<double>(c.p.size()) << ", "
+                  << differ << " cells differ from histogram2d\n";
+        EXPECT_EQ(differ, 0) << c.name;
+    }
+}
+
+// --- Envelopes --------------------------------------------------------------------------------
+
+// Three curves (a load drop at a repeated x, one ending early, one starting late) against
+// numpy.interp + numpy.quantile(0.5, 0.1, 0.9), on envelope_grid's 11 values (numpy.linspace,
+// exact) and on a grid reaching beyond all curves. Counts exact; median, low, high 1e-15
+// relative + 1e-15 absolute: NumPy's interpolation formula and quantile() are reproduced
+// operation for operation, so they agree bit for bit unless NumPy's build contracts a·b + c
+// into an FMA.
+TEST(Envelope, MatchesNumpyInterpAndQuantile) {
+    const std::vector<std::int64_t> offsets = int_vec(fx::env_offsets);
+    const std::vector<double> grid = envelope_grid(fx::env_x, fx::env_grid.size());
+    ASSERT_EQ(grid.size(), fx::env_grid.size());
+    for (std::size_t i = 0; i < grid.size(); ++i)
+        EXPECT_EQ(grid[i], fx::env_grid[i]) << i;
+    struct Case {
+        const char* name;
+        std::vector<double> grid, median, low, high, count;
+    };
+    const Case cases[] = {
+        {"envelope_grid", grid, vec(fx::env_median), vec(fx::env_low), vec(fx::env_high),
+         vec(fx::env_count)},
+        {"custom grid", vec(fx::env_custom_grid), vec(fx::env_custom_median),
+         vec(fx::env_custom_low), vec(fx::env_custom_high), vec(fx::env_custom_count)},
+    };
+    for (const Case& c : cases) {
+        const Envelope e =
+            curve_envelope(fx::env_x, fx::env_y, offsets, c.grid, fx::env_low_q, fx::env_high_q);
+        ASSERT_EQ(e.x.size(), c.grid.size());
+        for (std::size_t i = 0; i < c.grid.size(); ++i) {
+            const std::string n = std::string(c.name) + " x=" + std::to_string(c.grid[i]);
+            EXPECT_EQ(e.x[i], c.grid[i]);
+            EXPECT_EQ(e.count[i], static_cast<std::size_t>(c.count[i])) << n;
+            if (e.count[i] == 0) {
+                EXPECT_TRUE(std::isnan(e.median[i]) && std::isnan(e.low[i]) &&
+                            std::isnan(e.high[i]))
+                    << n;
+                continue;
+            }
+            expect_close(n + " median", e.median[i], c.median[i], 1e-15, 1e-15);
+            expect_close(n + " low", e.low[i], c.low[i], 1e-15, 1e-15);
+            expect_close(n + " high", e.high[i], c.high[i], 1e-15, 1e-15);
+        }
+    }
+}
+
+TEST(Envelope, HandCasesAndRefusals) {
+    // One curve with a drop at x = 1: at 1 the value after the drop; between, linear.
+    const std::vector<double> x{0.0, 1.0, 1.0, 2.0}, y{0.0, 10.0, 4.0, 6.0};
+    const std::vector<std::int64_t> one{0, 4};
+    const Envelope e =
+        curve_envelope(x, y, one, std::vector<double>{0.5, 1.0, 1.5, 2.0, 2.5}, 0.1, 0.9);
+    EXPECT_EQ(e.median[0], 5.0);
+    EXPECT_EQ(e.median[1], 4.0);
+    EXPECT_EQ(e.median[2], 5.0);
+    EXPECT_EQ(e.median[3], 6.0);
+    EXPECT_EQ(e.count[4], 0u);
+    EXPECT_TRUE(std::isnan(e.median[4]));
+    // An empty curve beside it contributes nothing; a NaN y contributes nothing.
+    const Envelope with_empty = curve_envelope(x, y, std::vector<std::int64_t>{0, 0, 4},
+                                               std::vector<double>{0.5}, 0.1, 0.9);
+    EXPECT_EQ(with_empty.count[0], 1u);
+    const std::vector<double> y_nan{0.0, fx::nan, 4.0, 6.0};
+    const Envelope nan_y = curve_envelope(x, y_nan, one, std::vector<double>{0.5, 1.5}, 0.1, 0.9);
+    EXPECT_EQ(nan_y.count[0], 0u);
+    EXPECT_EQ(nan_y.count[1], 1u);
+    const std::vector<double> g{0.5};
+    EXPECT_THROW(curve_envelope(std::vector<double>{0.0, 2.0, 1.0}, std::vector<double>{0, 0, 0},
+                                std::vector<std::int64_t>{0, 3}, g, 0.1, 0.9),
+                 std::invalid_argument);
+    // The same x values as two curves are fine: each is non-decreasing.
+    EXPECT_NO_THROW(curve_envelope(std::vector<double>{0.0, 2.0, 1.0}, std::vector<double>{0, 0, 0},
+                                   std::vector<std::int64_t>{0, 2, 3}, g, 0.1, 0.9));
+    EXPECT_THROW(curve_envelope(x, std::vector<double>{1.0}, one, g, 0.1, 0.9),
+                 std::invalid_argument);
+    EXPECT_THROW(curve_envelope(x, y, std::vector<std::int64_t>{0, 3}, g, 0.1, 0.9),
+                 std::invalid_argument);
+    EXPECT_THROW(curve_envelope(x, y, one, g, -0.1, 0.9), std::invalid_argument);
+    EXPECT_EQ(envelope_grid(x, 0).size(), 0u);
+    EXPECT_EQ(envelope_grid(x, 1), std::vector<double>{0.0});
+    EXPECT_EQ(envelope_grid(std::vector<double>{fx::nan, 3.0}, 4),
+              (std::vector<double>{0.0, 1.0, 2.0, 3.0}));
+    EXPECT_THROW(envelope_grid(std::vector<double>{fx::nan}, 3), std::invalid_argument);
 }

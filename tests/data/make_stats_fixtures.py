@@ -4,7 +4,8 @@
 Draws small fixed samples (seeded NumPy generator), evaluates each estimator of stats/ with
 SciPy/NumPy, and writes them twice: tests/data/stats_fixtures.json (to read) and
 tests/data/stats_fixtures.hpp (constexpr arrays and values that tests/test_stats.cpp includes;
-the project has no JSON reader). Run with Debian's python3 (python3-scipy, python3-numpy):
+the project has no JSON reader). Run with Debian's python3 (python3-scipy, python3-numpy,
+python3-mpmath):
 
     /usr/bin/python3 tests/data/make_stats_fixtures.py
 
@@ -17,6 +18,7 @@ import json
 import math
 import pathlib
 
+import mpmath
 import numpy as np
 import scipy
 from scipy import optimize, special, stats
@@ -267,6 +269,217 @@ for a, b, c, d in ((3, 7, 9, 2), (12, 5, 4, 10), (0, 5, 6, 1), (20, 15, 18, 17),
     fisher.append({"a": a, "b": b, "c": c, "d": d, "odds_ratio": odds, "p": float(r.pvalue)})
 out["fisher_cases"] = fisher
 
+# --- Paths, maps, convergence (a generator of its own: the samples above keep their values) ---
+rng2 = np.random.default_rng(SEED + 100)
+
+# Circular: directions (period 360, von Mises around 40 deg, some angles beyond [0, 360)), crack
+# orientations (axial, period 180, around 170 deg so that they wrap), and a sample with NaN.
+circ_dir = rounded(np.degrees(rng2.vonmises(math.radians(40.0), 2.0, size=40))
+                   + 360.0 * rng2.integers(-1, 2, size=40), 4)
+circ_axial = rounded(np.mod(np.degrees(rng2.vonmises(0.0, 1.5, size=35)) / 2.0 + 170.0, 180.0),
+                     4)
+circ_nan = list(circ_dir[:15])
+circ_nan[2] = math.nan
+circ_nan[9] = math.nan
+out["circ_dir"] = circ_dir
+out["circ_axial"] = circ_axial
+out["circ_nan"] = circ_nan
+
+
+def circular(name, a, period):
+    a = np.asarray(a, dtype=float)
+    a = a[~np.isnan(a)]
+    n = a.size
+    out[name + "_n"] = int(n)
+    out[name + "_mean"] = float(stats.circmean(a, high=period, low=0))  # in [0, period)
+    out[name + "_std"] = float(stats.circstd(a, high=period, low=0))
+    phi = 2 * np.pi * a / period
+    r = float(stats.directional_stats(np.column_stack([np.cos(phi), np.sin(phi)]))
+              .mean_resultant_length)
+    out[name + "_r"] = r
+    # Rayleigh test (SciPy 1.10 has none): Zar 1999 eq. 27.4, from the R above.
+    rn = n * r
+    out[name + "_z"] = n * r * r
+    out[name + "_p"] = float(min(1.0, max(0.0, math.exp(
+        math.sqrt(1 + 4 * n + 4 * (n * n - rn * rn)) - (1 + 2 * n)))))
+
+
+circular("circ_dir", circ_dir, 360.0)
+circular("circ_axial", circ_axial, 180.0)
+circular("circ_nan", circ_nan, 360.0)
+
+# Convergence: scipy.stats.t.interval on the prefixes of a sample with NaN; the realisations
+# needed by brute force (n = 2, 3, ... with scipy.stats.t.ppf). SciPy 1.10's t quantile (Cephes'
+# stdtrit) is off by up to ~2e-9 relative at 1 to 8 degrees of freedom, so the intervals are
+# also given with the quantile solved to 40 digits with mpmath (Debian's python3-mpmath).
+conv = list(rounded(rng2.weibull(5.0, size=30) * 140.0, 3))
+conv[4] = math.nan
+conv[17] = math.nan
+out["conv_sample"] = conv
+out["conv_level"] = 0.9
+cv = np.asarray([v for v in conv if not math.isnan(v)])
+
+
+def t_quantile_exact(q, df):
+    """Student's t quantile (q > 1/2) to 40 digits: 1 − q = I_{df/(df+t²)}(df/2, 1/2) / 2."""
+    with mpmath.workdps(40):
+        tail = 1 - mpmath.mpf(q)
+        f = lambda t: mpmath.betainc(mpmath.mpf(df) / 2, mpmath.mpf(1) / 2, 0, df / (df + t * t),
+                                     regularized=True) / 2 - tail
+        return float(mpmath.findroot(f, mpmath.mpf(stats.t.ppf(q, df))))
+
+
+lows, highs, means, lows_exact, highs_exact = [], [], [], [], []
+for n in range(2, cv.size + 1):
+    p = cv[:n]
+    sem = np.std(p, ddof=1) / math.sqrt(n)
+    lo, hi = stats.t.interval(0.9, n - 1, loc=np.mean(p), scale=sem)
+    means.append(float(np.mean(p)))
+    lows.append(float(lo))
+    highs.append(float(hi))
+    t = t_quantile_exact(0.95, n - 1)
+    assert math.isclose(t, stats.t.ppf(0.95, n - 1), rel_tol=3e-9)
+    lows_exact.append(float(np.mean(p) - t * sem))
+    highs_exact.append(float(np.mean(p) + t * sem))
+out["conv_mean"] = means
+out["conv_low"] = lows
+out["conv_high"] = highs
+out["conv_low_exact"] = lows_exact
+out["conv_high_exact"] = highs_exact
+
+
+def needed_brute(mean, sd, rel, level):
+    n = np.arange(2, 200001)
+    ok = stats.t.ppf((1 + level) / 2, n - 1) * sd / np.sqrt(n) <= rel * abs(mean)
+    first = int(n[np.argmax(ok)])
+    assert ok.any() and ok[first - 2:].all()  # monotone: every larger n is enough too
+    return first
+
+
+needed = []
+for mean, sd, rel, level in ((150.0, 20.0, 0.05, 0.95), (150.0, 20.0, 0.01, 0.95),
+                             (10.0, 2.0, 0.1, 0.9), (-5.0, 3.0, 0.02, 0.99),
+                             (100.0, 50.0, 0.5, 0.95), (1.0, 10.0, 0.5, 0.95),
+                             (100.0, 1.0, 0.5, 0.95), (42.0, 7.5, 0.003, 0.95),
+                             (3.0, 1.2, 0.25, 0.8)):
+    needed.append({"mean": mean, "std": sd, "rel": rel, "level": level,
+                   "n": needed_brute(mean, sd, rel, level)})
+out["needed_cases"] = needed
+
+# Variance components: an unbalanced nested sample (7 layouts of 3 to 9 packings, labels not in
+# order), F and p from scipy.stats.f_oneway, the components from their formulas.
+labels = [11, 3, 25, 7, 19, 2, 40]
+sizes = [5, 3, 9, 6, 4, 8, 7]
+vg, vv = [], []
+for lab, size in zip(labels, sizes):
+    mu = 100.0 + rng2.normal(0.0, 6.0)
+    vv += rounded(mu + rng2.normal(0.0, 4.0, size=size), 3)
+    vg += [lab] * size
+order = rng2.permutation(len(vv))  # interleave the layouts
+vv = [vv[i] for i in order]
+vg = [vg[i] for i in order]
+vv[5] = math.nan  # dropped with its label
+out["var_values"] = vv
+out["var_groups"] = [float(g) for g in vg]
+va, ga = np.asarray(vv), np.asarray(vg)
+keep = ~np.isnan(va)
+va, ga = va[keep], ga[keep]
+groups = [va[ga == lab] for lab in labels]
+f = stats.f_oneway(*groups)
+N, k = va.size, len(groups)
+ni = np.asarray([g.size for g in groups], dtype=float)
+gm = va.mean()
+msb = float(np.sum(ni * (np.asarray([g.mean() for g in groups]) - gm) ** 2) / (k - 1))
+msw = float(sum(np.sum((g - g.mean()) ** 2) for g in groups) / (N - k))
+n0 = float((N - np.sum(ni ** 2) / N) / (k - 1))
+between = max(0.0, (msb - msw) / n0)
+out["var_n"] = int(N)
+out["var_k"] = int(k)
+out["var_n0"] = n0
+out["var_msb"] = msb
+out["var_msw"] = msw
+out["var_between"] = between
+out["var_within"] = msw
+out["var_share_between"] = between / (between + msw)
+out["var_f"] = float(f.statistic)
+out["var_p"] = float(f.pvalue)
+assert math.isclose(msb / msw, f.statistic, rel_tol=1e-12)
+
+# Damage maps: 12 realisations of 0 to 30 points over [-1.5, 3.5] × [0, 3.5], a third of them on
+# multiples of 0.25 (on cell edges), per realisation numpy.histogram2d(...) > 0, averaged.
+counts = rng2.integers(0, 31, size=12)
+counts[3] = 0  # a realisation without damage
+mx, my, moff = [], [], [0]
+for c in counts:
+    px = rng2.uniform(-1.5, 3.5, size=c)
+    py = rng2.uniform(0.0, 3.5, size=c)
+    on_edge = rng2.random(size=c) < 1 / 3
+    px = np.where(on_edge, np.round(px * 4) / 4, np.round(px, 3))
+    py = np.where(on_edge, np.round(py * 4) / 4, np.round(py, 3))
+    mx += [float(v) for v in px]
+    my += [float(v) for v in py]
+    moff.append(moff[-1] + int(c))
+out["map_xy"] = [float(v) for pair in zip(mx, my) for v in pair]
+out["map_offsets"] = [float(v) for v in moff]
+
+
+def damage_map(name, x0, y0, width, height, columns):
+    cell = width / columns
+    rows = int(math.ceil(height / cell))
+    assert abs(height / cell - round(height / cell)) > 1e-6 or rows == round(height / cell)
+    xe = x0 + np.arange(columns + 1) * cell
+    ye = y0 + np.arange(rows + 1) * cell
+    hit = np.zeros((rows, columns))
+    X, Y = np.asarray(mx), np.asarray(my)
+    for r in range(len(moff) - 1):
+        h, _, _ = np.histogram2d(X[moff[r]:moff[r + 1]], Y[moff[r]:moff[r + 1]], bins=(xe, ye))
+        hit += (h.T > 0)
+    out[name + "_grid"] = [x0, y0, width, height, float(columns)]
+    out[name + "_rows"] = rows
+    out[name + "_cell"] = float(cell)
+    out[name + "_p"] = [float(v) for v in (hit / (len(moff) - 1)).ravel()]
+
+
+damage_map("map_a", -1.0, 0.5, 4.0, 2.5, 8)  # cell 0.5: edges on the multiples of 0.25
+damage_map("map_b", -1.2, 0.1, 3.0, 2.9, 7)  # cell 3/7, inexact edges
+
+# Envelopes: three small load-displacement curves (one with a load drop at a repeated x, one
+# ending early, one starting late), numpy.interp and numpy.quantile at each grid value.
+env_curves = [
+    ([0.0, 0.1, 0.2, 0.2, 0.3, 0.5], [0.0, 10.0, 18.0, 5.0, 6.0, 2.0]),
+    ([0.0, 0.05, 0.15, 0.25], [0.0, 4.5, 13.0, 1.0]),
+    ([0.05, 0.1, 0.1, 0.1, 0.35, 0.45], [0.0, 7.0, 9.0, 3.0, 8.5, 4.25]),
+]
+ex = [v for c in env_curves for v in c[0]]
+ey = [v for c in env_curves for v in c[1]]
+eoff = [0]
+for c in env_curves:
+    eoff.append(eoff[-1] + len(c[0]))
+out["env_x"] = ex
+out["env_y"] = ey
+out["env_offsets"] = [float(v) for v in eoff]
+out["env_grid"] = [float(v) for v in np.linspace(0.0, max(ex), 11)]
+out["env_custom_grid"] = [-0.05, 0.0, 0.05, 0.1, 0.2, 0.25, 0.33, 0.45, 0.5, 0.6]
+out["env_low_q"], out["env_high_q"] = 0.1, 0.9
+
+
+def envelope(name, grid):
+    med, lo, hi, cnt = [], [], [], []
+    for g in grid:
+        vals = [float(np.interp(g, cx, cy)) for cx, cy in env_curves if cx[0] <= g <= cx[-1]]
+        cnt.append(float(len(vals)))
+        med.append(float(np.quantile(vals, 0.5)) if vals else math.nan)
+        lo.append(float(np.quantile(vals, 0.1)) if vals else math.nan)
+        hi.append(float(np.quantile(vals, 0.9)) if vals else math.nan)
+    out[name + "_median"] = med
+    out[name + "_low"] = lo
+    out[name + "_high"] = hi
+    out[name + "_count"] = cnt
+
+
+envelope("env", out["env_grid"])
+envelope("env_custom", out["env_custom_grid"])
+
 out["versions"] = {"scipy": scipy.__version__, "numpy": np.__version__}
 
 
@@ -325,6 +538,8 @@ STRUCTS = {
                                     ("low", "double"), ("high", "double")]),
     "fisher_cases": ("FisherCase", [("a", "int"), ("b", "int"), ("c", "int"), ("d", "int"),
                                     ("odds_ratio", "double"), ("p", "double")]),
+    "needed_cases": ("NeededCase", [("mean", "double"), ("std", "double"), ("rel", "double"),
+                                    ("level", "double"), ("n", "int")]),
 }
 
 
