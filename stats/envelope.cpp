@@ -44,9 +44,10 @@ Envelope curve_envelope(std::span<const double> x, std::span<const double> y,
         throw std::invalid_argument(
             "curve_envelope: offsets must run from 0 to the number of points");
     const std::size_t curves = offsets.size() - 1;
-    for (std::size_t r = 0; r < curves; ++r) {
+    for (std::size_t r = 0; r < curves; ++r)
         if (offsets[r + 1] < offsets[r])
             throw std::invalid_argument("curve_envelope: offsets must be non-decreasing");
+    for (std::size_t r = 0; r < curves; ++r) {
         for (auto i = offsets[r]; i < offsets[r + 1]; ++i) {
             const auto u = static_cast<std::size_t>(i);
             if (std::isnan(x[u]) || (i > offsets[r] && x[u] < x[u - 1]))

@@ -959,6 +959,8 @@ TEST(Envelope, HandCasesAndRefusals) {
                  std::invalid_argument);
     EXPECT_THROW(curve_envelope(x, y, std::vector<std::int64_t>{0, 3}, g, 0.1, 0.9),
                  std::invalid_argument);
+    EXPECT_THROW(curve_envelope(x, y, std::vector<std::int64_t>{0, 10, 4}, g, 0.1, 0.9),
+                 std::invalid_argument);
     EXPECT_THROW(curve_envelope(x, y, one, g, -0.1, 0.9), std::invalid_argument);
     EXPECT_EQ(envelope_grid(x, 0).size(), 0u);
     EXPECT_EQ(envelope_grid(x, 1), std::vector<double>{0.0});
