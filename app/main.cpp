@@ -15,11 +15,17 @@
 #include "io/packing_file.hpp"
 #include "io/picture.hpp"
 #include "io/run_file.hpp"
+#include "io/study_reader.hpp"
+#include "studies/analysis.hpp"
 #include "studies/mpi_runner.hpp"
 #include "studies/runner.hpp"
 #include "studies/study.hpp"
 
 #include <CLI/CLI.hpp>
+
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
@@ -171,11 +177,13 @@ int failure_command(const cdem::RunSettings& settings, cdem::Specimen specimen,
                   << ", \"main_crack_length\": " << json_load(q.main_crack_length)
                   << ", \"main_crack_tortuosity\": " << json_load(q.main_crack_tortuosity)
                   << ", \"main_crack_angle\": " << json_load(q.main_crack_angle)
+                  << ", \"main_crack_orientation\": " << json_load(q.main_crack_orientation)
                   << ", \"initiation_x\": " << json_load(q.initiation_x)
                   << ", \"initiation_y\": " << json_load(q.initiation_y)
                   << ", \"initiation_load\": " << json_load(q.initiation_load)
                   << ", \"initiation_on\": \"" << q.initiation_on << "\""
                   << ", \"initiation_angle\": " << json_load(q.initiation_angle)
+                  << ", \"initiation_polar_angle\": " << json_load(q.initiation_polar_angle)
                   << ", \"initiation_distance\": " << json_load(q.initiation_distance)
                   << ", \"events\": " << r.events.size() << "}\n";
         return 0;
@@ -626,6 +634,92 @@ int collect_command(const std::string& dir) {
     }
 }
 
+struct StatsArguments {
+    std::string dir;
+    cdem::study::AnalysisOptions options;
+};
+
+// Reads the study file, computes the statistics and writes them (study.h5 /stats, and
+// STUDY_DIR/stats/: stats.json and the CSV tables). Returns the statistics.
+cdem::study::StudyStats compute_and_write_stats(const StatsArguments& a, bool quiet) {
+    namespace st = cdem::study;
+    cdem::io::StudyData data;
+    try {
+        data = cdem::io::read_study_data(a.dir);
+    } catch (const cdem::io::FileError& e) {
+        throw BadInput(e.what());
+    }
+    cdem::app::ProgressBar bar("stats", quiet);
+    st::StudyStats s = st::analyse(data, a.options, [&](std::size_t done, std::size_t total) {
+        bar.update(static_cast<std::int64_t>(done), static_cast<std::int64_t>(total) + 1, "cells");
+    });
+    const std::string json = st::to_json(s);
+    std::vector<cdem::io::CellStatsArrays> arrays;
+    for (const st::CellStats& c : s.cells)
+        arrays.push_back(c.arrays);
+    cdem::io::write_study_stats(data.file, json, arrays);
+    const std::filesystem::path folder = data.file.parent_path() / "stats";
+    st::write_csv_tables(s, folder);
+    {
+        std::ofstream f(folder / "stats.json");
+        f << json;
+        if (!f)
+            throw std::runtime_error((folder / "stats.json").string() + ": cannot write");
+    }
+    bar.update(static_cast<std::int64_t>(s.cells.size()) + 1,
+               static_cast<std::int64_t>(s.cells.size()) + 1, "written");
+    return s;
+}
+
+int stats_command(const StatsArguments& a, bool json) {
+    const cdem::study::StudyStats s = compute_and_write_stats(a, json);
+    if (json) {
+        std::cout << cdem::study::to_json(s);
+        return 0;
+    }
+    const auto file = cdem::io::study_file_of(a.dir);
+    std::cout << cdem::study::to_text(s) << "\nwritten: " << file.string() << " (/stats), "
+              << (file.parent_path() / "stats").string()
+              << "/{stats.json, quantities.csv, outcomes.csv, comparisons.csv, convergence.csv}\n";
+    return 0;
+}
+
+// The report script: $CDEM_REPORT_SCRIPT, else the source tree's studies/report.py.
+std::string report_script() {
+    if (const char* env = std::getenv("CDEM_REPORT_SCRIPT"); env && *env)
+        return env;
+    return CDEM_SOURCE_DIR "/studies/report.py";
+}
+
+int report_command(const StatsArguments& a, const std::string& output, bool quiet) {
+    const std::string script = report_script();
+    if (!std::filesystem::exists(script))
+        throw BadInput("the report script " + script + " does not exist (set CDEM_REPORT_SCRIPT)");
+    compute_and_write_stats(a, quiet);
+    const char* python_env = std::getenv("CDEM_PYTHON");
+    const std::string python = python_env && *python_env ? python_env : "/usr/bin/python3";
+    std::vector<std::string> args{python, script, a.dir, "-o", output};
+    std::vector<char*> argv;
+    for (std::string& s : args)
+        argv.push_back(s.data());
+    argv.push_back(nullptr);
+    std::fflush(stdout);
+    pid_t pid = 0;
+    if (posix_spawn(&pid, python.c_str(), nullptr, nullptr, argv.data(), environ) != 0)
+        throw BadInput("cannot start " + python +
+                       " for the report (python3 with matplotlib and "
+                       "h5py: scripts/setup-debian.sh installs them)");
+    int status = 0;
+    if (waitpid(pid, &status, 0) < 0)
+        throw std::runtime_error("report: lost the report process");
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+        std::cerr << "error: the report script " << script << " failed (exit status "
+                  << (WIFEXITED(status) ? WEXITSTATUS(status) : -1) << ")\n";
+        return WIFEXITED(status) && WEXITSTATUS(status) == exit_bad_input ? exit_bad_input : 1;
+    }
+    return 0;
+}
+
 // `cdem run --from-study DIR --realisation K [--case C] [--variant V]`: the settings of that
 // realisation, exactly as the study ran it.
 cdem::RunSettings study_realisation_settings(const std::string& dir, std::int64_t realisation,
@@ -741,6 +835,49 @@ int main(int argc, char** argv) {
         ->required()
         ->check(CLI::ExistingDirectory);
 
+    StatsArguments stats_arguments;
+    auto add_stats_options = [&](CLI::App* c) {
+        c->add_option("study_dir", stats_arguments.dir, "study folder (or its study.h5)")
+            ->required()
+            ->check(CLI::ExistingPath);
+        c->add_option("--level", stats_arguments.options.level,
+                      "confidence level of every interval")
+            ->capture_default_str()
+            ->check(CLI::Range(0.5, 0.999));
+        c->add_option("--resamples", stats_arguments.options.resamples,
+                      "bootstrap resamples (intervals, goodness of fit)")
+            ->capture_default_str()
+            ->check(CLI::Range(100, 1000000));
+        c->add_option("--seed", stats_arguments.options.seed, "seed of the bootstrap streams")
+            ->capture_default_str();
+        c->add_option("--precision", stats_arguments.options.relative_half_width,
+                      "relative half-width of the mean's interval the realisations needed aim at")
+            ->capture_default_str()
+            ->check(CLI::Range(0.001, 1.0));
+        c->add_option("--map-columns", stats_arguments.options.map_columns,
+                      "damage-map cells across the specimen's width")
+            ->capture_default_str()
+            ->check(CLI::Range(1, 4096));
+    };
+    auto* stats = app.add_subcommand(
+        "stats", "Statistics of a study across its realisations: per case/variant the "
+                 "distributions (summary, bootstrap CIs, Weibull/normal/log-normal fits), the "
+                 "first mechanism, crack angles, damage maps, convergence, variance shares, and "
+                 "comparisons between arrangements; tables on the terminal, written to "
+                 "study.h5 (/stats) and STUDY_DIR/stats/ (JSON, CSV)");
+    add_stats_options(stats);
+    bool stats_json = false;
+    stats->add_flag("--json", stats_json, "print stats.json instead of the tables");
+
+    auto* report = app.add_subcommand(
+        "report", "The HTML report of a study (figures by matplotlib): `cdem stats`, then "
+                  "REPORT_DIR/index.html with its figures, opened offline in a browser");
+    add_stats_options(report);
+    std::string report_dir;
+    bool report_quiet = false;
+    report->add_option("-o,--output", report_dir, "report folder")->required();
+    report->add_flag("-q,--quiet", report_quiet, "no progress");
+
     auto* pack = app.add_subcommand(
         "pack", "Generate a Lubachevsky-Stillinger packing (with holes and fibres), bond it, "
                 "print its quality report and write it to HDF5 (H5MD) with an XDMF companion");
@@ -831,6 +968,10 @@ int main(int argc, char** argv) {
         }
         if (*collect)
             return collect_command(collect_dir);
+        if (*stats)
+            return stats_command(stats_arguments, stats_json);
+        if (*report)
+            return report_command(stats_arguments, report_dir, report_quiet);
         if (*pack)
             return pack_command(pack_config, pack_output, pack_overrides, pack_seed, pack_json);
         if (*calibrate) {

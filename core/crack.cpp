@@ -59,6 +59,14 @@ double folded_angle(double dx, double dy, double ax, double ay) {
     return std::atan2(std::abs(ax * dy - ay * dx), std::abs(ax * dx + ay * dy)) * degrees;
 }
 
+// The angle of (dx, dy) counter-clockwise from the axis (ax, ay), in (−180°, 180°]; NaN for a
+// zero vector.
+double signed_angle(double dx, double dy, double ax, double ay) {
+    if (dx == 0.0 && dy == 0.0)
+        return nan;
+    return std::atan2(ax * dy - ay * dx, ax * dx + ay * dy) * degrees;
+}
+
 // The lowest index whose value is within the relative tie of the largest (or smallest) value.
 std::size_t first_near_max(const std::vector<double>& v) {
     const double m = *std::max_element(v.begin(), v.end());
@@ -273,9 +281,12 @@ Crack measure(const Particles& p, const Bonds& b, const CrackInput& in, const Gr
     c.end_to_end = distance(c.path_x.front(), c.path_y.front(), c.path_x.back(), c.path_y.back());
     c.tortuosity = c.end_to_end > 0.0 ? c.length / c.end_to_end : nan;
     const double resultant = std::sqrt(cos2 * cos2 + sin2 * sin2);
-    c.mean_angle = c.length > 0.0 && resultant > tie * c.length
-                       ? std::abs(0.5 * std::atan2(sin2, cos2)) * 180.0 / std::numbers::pi
-                       : nan;
+    c.orientation = c.length > 0.0 && resultant > tie * c.length
+                        ? 0.5 * std::atan2(sin2, cos2) * 180.0 / std::numbers::pi
+                        : nan;
+    if (c.orientation == -90.0) // atan2 gives −180° for a crack exactly across: keep (−90, 90]
+        c.orientation = 90.0;
+    c.mean_angle = std::abs(c.orientation);
 
     // initiation: the element the crack grew from (crack_pattern's elder rule)
     if (g.seed < p.size()) {
@@ -289,6 +300,7 @@ Crack measure(const Particles& p, const Bonds& b, const CrackInput& in, const Gr
     c.initiation_inclusion = -1;
     c.initiation_distance = nan;
     c.initiation_angle = nan;
+    c.initiation_polar_angle = nan;
     for (std::size_t k = 0; k < in.inclusions.size(); ++k) {
         const Circle& f = in.inclusions[k];
         const double e = std::abs(distance(f.x, f.y, c.initiation_x, c.initiation_y) - f.radius);
@@ -296,6 +308,8 @@ Crack measure(const Particles& p, const Bonds& b, const CrackInput& in, const Gr
             c.initiation_inclusion = static_cast<std::int32_t>(k);
             c.initiation_distance = e;
             c.initiation_angle = folded_angle(c.initiation_x - f.x, c.initiation_y - f.y, ax, ay);
+            c.initiation_polar_angle =
+                signed_angle(c.initiation_x - f.x, c.initiation_y - f.y, ax, ay);
         }
     }
     return c;

@@ -101,8 +101,11 @@ struct Crack {
     double length;                      // polyline length [m]
     double end_to_end;                  // distance between the polyline's ends [m]
     double tortuosity;                  // length / end_to_end; NaN if end_to_end = 0
-    double mean_angle; // [°] length-weighted mean angle of the segments to the load axis, folded
-                       // to [0, 90] (90 = across the load); NaN for a zero-length polyline
+    double mean_angle;  // [°] length-weighted mean angle of the segments to the load axis, folded
+                        // to [0, 90] (90 = across the load); NaN for a zero-length polyline
+    double orientation; // [°] the same mean orientation signed, in (−90, 90]: counter-clockwise
+                        // from the load axis (axial data: θ and θ ± 180° are one orientation),
+                        // what circular statistics across realisations need
     std::int64_t initiation_step;      // when the crack began to grow (its origin, header)
     double initiation_x, initiation_y; // that disk's centre, or that bond's midpoint [m]
     std::int32_t initiation_inclusion; // inclusion whose edge is nearest the site; −1: none given
@@ -110,6 +113,8 @@ struct Crack {
     double initiation_angle; // [°] polar angle of the site around that inclusion's centre from
                              // the load axis, folded to [0, 90] (0 = pole on the axis, 90 =
                              // equator); NaN with no inclusion, or a site at its centre
+    double initiation_polar_angle; // [°] that polar angle signed, in (−180, 180], counter-
+                                   // clockwise from the load axis; NaN where initiation_angle is
 };
 
 struct CrackPattern {

@@ -137,9 +137,10 @@ void describe_cracks(FractureResult& out, const RunSettings& s, const Model& m, 
     FractureReport& r = out.report;
     r.cracks = static_cast<std::int64_t>(out.cracks.cracks.size());
     r.main_crack_disks = r.main_crack_bonds = 0;
-    r.main_crack_length = r.main_crack_tortuosity = r.main_crack_angle = not_yet;
+    r.main_crack_length = r.main_crack_tortuosity = r.main_crack_angle = r.main_crack_orientation =
+        not_yet;
     r.initiation_x = r.initiation_y = r.initiation_load = r.initiation_angle =
-        r.initiation_distance = not_yet;
+        r.initiation_distance = r.initiation_polar_angle = not_yet;
     r.initiation_step = -1;
     r.initiation_on = "none";
     if (out.cracks.cracks.empty())
@@ -150,6 +151,7 @@ void describe_cracks(FractureResult& out, const RunSettings& s, const Model& m, 
     r.main_crack_length = c.length;
     r.main_crack_tortuosity = c.tortuosity;
     r.main_crack_angle = c.mean_angle;
+    r.main_crack_orientation = c.orientation;
     r.initiation_x = c.initiation_x;
     r.initiation_y = c.initiation_y;
     r.initiation_step = c.initiation_step;
@@ -162,6 +164,7 @@ void describe_cracks(FractureResult& out, const RunSettings& s, const Model& m, 
     if (c.initiation_inclusion >= 0) {
         r.initiation_on = fibres.empty() ? "hole" : "fibre";
         r.initiation_angle = c.initiation_angle;
+        r.initiation_polar_angle = c.initiation_polar_angle;
         r.initiation_distance = c.initiation_distance;
     }
 }

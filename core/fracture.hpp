@@ -71,10 +71,12 @@ struct FractureReport {
     // fibre, or hole (initiation_angle from the load axis, folded to [0°, 90°]).
     std::int64_t cracks, main_crack_disks, main_crack_bonds;
     double main_crack_length, main_crack_tortuosity, main_crack_angle; // [m], [-], [°]
-    double initiation_x, initiation_y, initiation_load;                // [m], [m], [N]
+    double main_crack_orientation; // [°] signed, (−90, 90] (Crack::orientation)
+    double initiation_x, initiation_y, initiation_load; // [m], [m], [N]
     std::int64_t initiation_step;
     std::string initiation_on;                    // "fibre", "hole" or "none"
     double initiation_angle, initiation_distance; // [°], [m] from that inclusion's edge
+    double initiation_polar_angle; // [°] signed, (−180, 180] (Crack::initiation_polar_angle)
 };
 
 // A state of the specimen worth looking at (the pictures, MODEL.md §9): the last

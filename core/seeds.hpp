@@ -23,6 +23,8 @@ inline constexpr std::string_view calibration_packing = "calibration.packing";
 inline constexpr std::string_view study_cell = "study.cell";
 inline constexpr std::string_view study_packing = "study.packing";
 inline constexpr std::string_view study_fibre_layout = "study.fibre_layout";
+// The bootstrap resamples of a study's statistics (studies/analysis.hpp), per cell and quantity.
+inline constexpr std::string_view stats_bootstrap = "stats.bootstrap";
 
 // SplitMix64's finaliser: a bijection of 64-bit words with full avalanche.
 constexpr std::uint64_t splitmix64(std::uint64_t x) {

@@ -93,6 +93,7 @@ void write_report(hid_t file, const FractureResult& r) {
     h5::attribute(g.id(), "main_crack_length", q.main_crack_length);
     h5::attribute(g.id(), "main_crack_tortuosity", q.main_crack_tortuosity);
     h5::attribute(g.id(), "main_crack_angle", q.main_crack_angle);
+    h5::attribute(g.id(), "main_crack_orientation", q.main_crack_orientation);
     h5::attribute(g.id(), "initiation_x", q.initiation_x);
     h5::attribute(g.id(), "initiation_y", q.initiation_y);
     h5::attribute(g.id(), "initiation_load", q.initiation_load);
@@ -100,6 +101,7 @@ void write_report(hid_t file, const FractureResult& r) {
     h5::attribute(g.id(), "initiation_on", q.initiation_on);
     h5::attribute(g.id(), "initiation_angle", q.initiation_angle);
     h5::attribute(g.id(), "initiation_distance", q.initiation_distance);
+    h5::attribute(g.id(), "initiation_polar_angle", q.initiation_polar_angle);
     h5::attribute(g.id(), "time_step", r.time_step);
 }
 
@@ -123,6 +125,7 @@ void write_cracks(hid_t file, const FractureResult& r) {
     h5::write(g.id(), layout::crack_end_to_end, column(cracks, &Crack::end_to_end), {n});
     h5::write(g.id(), layout::crack_tortuosity, column(cracks, &Crack::tortuosity), {n});
     h5::write(g.id(), layout::crack_mean_angle, column(cracks, &Crack::mean_angle), {n});
+    h5::write(g.id(), layout::crack_orientation, column(cracks, &Crack::orientation), {n});
     h5::write(g.id(), layout::crack_initiation_step, steps, {n});
     h5::write(g.id(), layout::crack_initiation_x, column(cracks, &Crack::initiation_x), {n});
     h5::write(g.id(), layout::crack_initiation_y, column(cracks, &Crack::initiation_y), {n});
@@ -131,6 +134,8 @@ void write_cracks(hid_t file, const FractureResult& r) {
               {n});
     h5::write(g.id(), layout::crack_initiation_distance,
               column(cracks, &Crack::initiation_distance), {n});
+    h5::write(g.id(), layout::crack_initiation_polar_angle,
+              column(cracks, &Crack::initiation_polar_angle), {n});
     std::vector<double> path;
     if (!cracks.empty())
         for (std::size_t k = 0; k < cracks.front().path_x.size(); ++k)

@@ -120,21 +120,23 @@ inline constexpr const char* frame_bond_damage = "bond_damage";   // [frame, bon
 // the step it failed or broke at (−1: never); the inclusions (fibres, or holes) initiation
 // sites were placed on [n, 3] (x, y, radius) and the load axis [2] the angles refer to.
 inline constexpr const char* cracks = "/cracks";
-inline constexpr const char* crack_disks = "disks";           // [crack]: failed disks
-inline constexpr const char* crack_bonds = "bonds";           // [crack]: broken bonds
-inline constexpr const char* crack_length = "length";         // [crack] [m]: polyline length
-inline constexpr const char* crack_end_to_end = "end_to_end"; // [crack] [m]
-inline constexpr const char* crack_tortuosity = "tortuosity"; // [crack]: length / end_to_end
-inline constexpr const char* crack_mean_angle = "mean_angle"; // [crack] [°] to the load axis
+inline constexpr const char* crack_disks = "disks";             // [crack]: failed disks
+inline constexpr const char* crack_bonds = "bonds";             // [crack]: broken bonds
+inline constexpr const char* crack_length = "length";           // [crack] [m]: polyline length
+inline constexpr const char* crack_end_to_end = "end_to_end";   // [crack] [m]
+inline constexpr const char* crack_tortuosity = "tortuosity";   // [crack]: length / end_to_end
+inline constexpr const char* crack_mean_angle = "mean_angle";   // [crack] [°] to the load axis
+inline constexpr const char* crack_orientation = "orientation"; // [crack] [°] signed, (−90, 90]
 inline constexpr const char* crack_initiation_step = "initiation_step";           // [crack]
 inline constexpr const char* crack_initiation_x = "initiation_x";                 // [crack] [m]
 inline constexpr const char* crack_initiation_y = "initiation_y";                 // [crack] [m]
 inline constexpr const char* crack_initiation_inclusion = "initiation_inclusion"; // [crack]
 inline constexpr const char* crack_initiation_angle = "initiation_angle";         // [crack] [°]
 inline constexpr const char* crack_initiation_distance = "initiation_distance";   // [crack] [m]
-inline constexpr const char* crack_main_path = "main_path";                       // [point, 2] [m]
-inline constexpr const char* crack_disk_group = "disk_crack";                     // [particle]
-inline constexpr const char* crack_bond_group = "bond_crack";                     // [bond]
+inline constexpr const char* crack_initiation_polar_angle = "initiation_polar_angle"; // [°] signed
+inline constexpr const char* crack_main_path = "main_path";           // [point, 2] [m]
+inline constexpr const char* crack_disk_group = "disk_crack";         // [particle]
+inline constexpr const char* crack_bond_group = "bond_crack";         // [bond]
 inline constexpr const char* crack_disk_failed_at = "disk_failed_at"; // [particle]: step
 inline constexpr const char* crack_bond_broken_at = "bond_broken_at"; // [bond]: step
 inline constexpr const char* crack_inclusions = "inclusions";         // [n, 3] [m]
@@ -158,6 +160,10 @@ inline constexpr const char* study_record_timing = "/study_record/timing";
 // TOML), realisations, and
 inline constexpr const char* study_provenance = "/provenance";
 inline constexpr const char* study_cells = "/cells";
+// attributes of a cell: the specimen's extent [m] (from its first run record; absent when no
+// realisation ran)
+inline constexpr const char* study_box_width = "box_width";
+inline constexpr const char* study_box_height = "box_height";
 // the table: one dataset per column, a row per realisation (realisation, packing_seed,
 // fibre_seed, status, message, record, run_time, host, then every /summary attribute of the
 // records, by name; NaN, −1 or "" where a realisation has none);
@@ -175,7 +181,15 @@ inline constexpr const char* study_points = "xy";
 inline constexpr const char* study_offsets = "offsets";
 // Columns and datasets that are timing or host provenance: all a comparison of two runs of a
 // study leaves out.
-inline constexpr const char* study_run_time = "run_time"; // [s]
+// The statistics of a study (`cdem stats`, studies/analysis.hpp): attribute `json` (stats.json's
+// text), and per cell /stats/cells/<case>/<variant>/{damage_map, envelope, convergence/<name>}.
+inline constexpr const char* study_stats = "/stats";
+inline constexpr const char* stats_json = "json";
+inline constexpr const char* stats_damage_map = "damage_map";   // probability [row, column],
+inline constexpr const char* stats_probability = "probability"; // x_nodes, y_nodes; x0, y0, cell
+inline constexpr const char* stats_envelope = "envelope"; // displacement, median, low, high, count
+inline constexpr const char* stats_convergence = "convergence"; // <name>/{n, mean, low, high}
+inline constexpr const char* study_run_time = "run_time";       // [s]
 inline constexpr const char* study_host = "host";
 
 } // namespace cdem::layout

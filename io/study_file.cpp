@@ -272,6 +272,7 @@ std::int64_t write_study_file(const std::filesystem::path& study_dir,
                 fixed("run_time", H5T_FLOAT);
                 std::vector<std::string> summary_order;
                 Ragged curves, events, crack_paths, failed;
+                bool box_written = false;
                 for (std::size_t r = 0; r < rows; ++r) {
                     table["realisation"].integers[r] = static_cast<std::int64_t>(r);
                     table["packing_seed"].integers[r] = cell.packing_seeds[r];
@@ -321,6 +322,15 @@ std::int64_t write_study_file(const std::filesystem::path& study_dir,
                     events.append(file.id(), layout::events);
                     crack_paths.append_points(main_crack_path(file.id()));
                     failed.append_points(failed_positions(file.id()));
+                    const std::string edges = std::string(layout::particles_box) + "/edges";
+                    if (!box_written && h5::exists(file.id(), edges)) {
+                        // the specimen's extent, [0, width] x [0, height]: the frame of the
+                        // cell's maps (the first run record's; a cell's specimens share it)
+                        const auto box = h5::read_doubles(file.id(), edges);
+                        h5::attribute(g.id(), layout::study_box_width, box.at(0));
+                        h5::attribute(g.id(), layout::study_box_height, box.at(1));
+                        box_written = true;
+                    }
                 }
                 std::sort(summary_order.begin(), summary_order.end());
                 order.insert(order.end(), summary_order.begin(), summary_order.end());

@@ -17,7 +17,7 @@ packages=(
   # formatting and static checks
   clang-format
   # report figures and test fixtures (Debian's python3, not another interpreter on PATH)
-  python3 python3-numpy python3-h5py python3-scipy python3-matplotlib
+  python3 python3-numpy python3-h5py python3-scipy python3-matplotlib python3-mpmath
 )
 
 missing=()

@@ -702,9 +702,12 @@ def figure_envelopes(figs, cells, max_curves=300):
     return figs.save(fig, "load_displacement_envelopes")
 
 
-def figure_rose(figs, cells, bin_width=10.0):
-    """Rose (polar histogram) of the main crack orientation per cell, axial (θ and θ + 180°),
-    with the mean direction and mean resultant length of stats.json."""
+def figure_rose(figs, cells, quantity, period, stem, title, bin_width=10.0):
+    """Rose (polar histogram) of an angle per cell with the mean direction and mean resultant
+    length of stats.json's circular statistics. Axial data (period 180°: a crack's orientation,
+    θ ≡ θ + 180°) are drawn twice, at θ and θ + 180°; directions (period 360°: the polar angle
+    of the initiation site on its inclusion) once. Angles are counter-clockwise from the load
+    axis (0°)."""
     import matplotlib.pyplot as plt
     cols = max(1, min(3, len(cells)))
     rows = math.ceil(len(cells) / cols)
@@ -712,28 +715,58 @@ def figure_rose(figs, cells, bin_width=10.0):
     edges = np.radians(np.arange(0, 360 + bin_width, bin_width))
     for i, c in enumerate(cells):
         ax = fig.add_subplot(rows, cols, i + 1, projection="polar")
-        v = c.values("main_crack_angle")
-        a = ((c.entry.get("angles") or {}).get("main_crack_orientation") or {})
-        title = (f"{c.name}\nmean {num(a.get('mean_direction'), 3)}°, "
-                 f"$\\bar{{R}}$ = {num(a.get('resultant_length'), 3)}, n = {v.size}")
-        ax.set_title(title, fontsize=8)
+        v = c.values(quantity)
+        a = ((c.entry.get("angles") or {}).get(quantity) or {})
+        ax.set_title(f"{c.name}\nmean {num(a.get('mean_direction'), 3)}°, "
+                     f"$\\bar{{R}}$ = {num(a.get('resultant_length'), 3)}, n = {v.size}",
+                     fontsize=8)
         if v.size == 0:
             ax.set_yticks([])
             ax.text(0, 0, "no angle", ha="center", va="center", color="0.4")
             continue
-        theta = np.radians(np.concatenate([v % 180, v % 180 + 180]))
+        if period == 180.0:
+            theta = np.radians(np.concatenate([v % 180, v % 180 + 180]))
+        else:
+            theta = np.radians(v % 360)
         counts, _ = np.histogram(theta, bins=edges)
         ax.bar(edges[:-1], counts, width=np.radians(bin_width), align="edge", color="C0",
                alpha=0.7, edgecolor="white")
         md = a.get("mean_direction")
         if md is not None:
             top = max(counts.max(), 1)
-            for t in (md, md + 180):
-                ax.plot([np.radians(t)] * 2, [0, top], color="C3", lw=1.8)
+            for t in ((md, md + 180) if period == 180.0 else (md,)):
+                ax.plot([np.radians(t)] * 2, [0, top * a.get("resultant_length", 1.0)],
+                        color="C3", lw=1.8)
         ax.set_yticklabels([])
         ax.tick_params(labelsize=7)
-    fig.suptitle("Main crack orientation (degrees from the x axis; axial data)", fontsize=11)
-    return figs.save(fig, "rose_main_crack_orientation")
+    fig.suptitle(title, fontsize=11)
+    return figs.save(fig, stem)
+
+
+def figure_tortuosity(figs, cells):
+    """Histogram of the main crack's tortuosity (polyline length / end-to-end distance) per
+    cell, with its median."""
+    fig, axes = panels(len(cells), sharex=True)
+    allv = np.concatenate([c.values("main_crack_tortuosity") for c in cells] + [np.array([])])
+    allv = allv[np.isfinite(allv)]
+    hi = max(float(allv.max()) if allv.size else 2.0, 1.05)
+    for ax, c in zip(axes, cells):
+        v = c.values("main_crack_tortuosity")
+        v = v[np.isfinite(v)]
+        ax.set_title(f"{c.name} (n = {v.size})", fontsize=10)
+        ax.set_xlabel("main crack tortuosity [-]")
+        ax.set_ylabel("realisations")
+        if v.size == 0:
+            no_data(ax, "no crack")
+            continue
+        bins = int(np.clip(math.ceil(2 * v.size ** (1 / 3)), 3, 30))
+        ax.hist(v, bins=np.linspace(1.0, hi * 1.02, bins + 1), color="C2", alpha=0.6,
+                edgecolor="white")
+        ax.axvline(float(np.median(v)), color="k", ls="--", lw=1,
+                   label=f"median {num(float(np.median(v)), 3)}")
+        ax.legend(fontsize=7)
+    fig.suptitle("Tortuosity of the main crack per cell (1: straight)", fontsize=11)
+    return figs.save(fig, "histogram_main_crack_tortuosity")
 
 
 # ---------------------------------------------------------------- HTML
@@ -949,13 +982,25 @@ def build_html(study, out, figures, info):
                          "realisations still loaded."))
 
     # Angles
-    h.append('<h2 id="angles">Crack orientation</h2>')
+    h.append('<h2 id="angles">Crack paths</h2>')
     h.append(figure_html("rose", figures["rose"], "Rose of the main crack orientation",
-                         "The main crack's mean angle from the x axis (the load axis of the "
-                         "tension cases) as a polar histogram; orientations are axial (θ and "
-                         "θ + 180° are the same line), so each is drawn twice. The red line is "
-                         "the mean direction; R̄ near 1 means the cracks share a direction, "
-                         "near 0 that they scatter."))
+                         "The main crack's mean orientation, counter-clockwise from the load "
+                         "axis, as a polar histogram; orientations are axial (θ and θ + 180° "
+                         "are the same line), so each is drawn twice. The red line is the mean "
+                         "direction, its length R̄ (near 1: the cracks share a direction, "
+                         "near 0: they scatter); 90° is a crack across the load (mode I)."))
+    h.append(figure_html("rose", figures["rose_initiation"],
+                         "Rose of the initiation site on its inclusion",
+                         "Where on the fibre (or hole) the main crack started: the polar angle "
+                         "of its first failure around the inclusion's centre, from the load "
+                         "axis (0° and 180°: the poles on the load axis, where the radial "
+                         "interface stress peaks around a stiff fibre; ±90°: the equator, "
+                         "where the hoop stress peaks at a hole). The red line is the mean "
+                         "direction with length R̄."))
+    h.append(figure_html("tortuosity", figures["tortuosity"], "Tortuosity of the main crack",
+                         "The main crack's polyline length over its end-to-end distance per "
+                         "realisation: 1 for a straight crack, larger for one that deflects "
+                         "around fibres or branches."))
     rows = []
     for c in cells:
         for key, a in sorted((c.entry.get("angles") or {}).items()):
@@ -1082,7 +1127,13 @@ def make_report(folder, out, svg=False, dpi=110):
         figures[f"pattern_{c.slug}"], info["patterns"][c.name] = figure_crack_pattern(
             figs, c, records)
     figures["envelope"] = figure_envelopes(figs, cells)
-    figures["rose"] = figure_rose(figs, cells)
+    figures["rose"] = figure_rose(
+        figs, cells, "main_crack_orientation", 180.0, "rose_main_crack_orientation",
+        "Main crack orientation (degrees from the load axis; axial data)")
+    figures["rose_initiation"] = figure_rose(
+        figs, cells, "initiation_polar_angle", 360.0, "rose_initiation_polar_angle",
+        "Polar angle of the initiation site on its inclusion (degrees from the load axis)")
+    figures["tortuosity"] = figure_tortuosity(figs, cells)
     data = os.path.join(out, "data")
     os.makedirs(data, exist_ok=True)
     with open(os.path.join(data, "stats.json"), "w", encoding="utf-8") as f:

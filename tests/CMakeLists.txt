@@ -76,3 +76,25 @@ cdem_test(test_study)
 target_link_libraries(test_study PRIVATE cdem_study)
 cdem_test(test_stats)
 target_link_libraries(test_stats PRIVATE cdem_stats)
+cdem_test(test_analysis)
+target_link_libraries(test_analysis PRIVATE cdem_study)
+# `cdem stats` and `cdem report` through the command line (tests/check_stats.py): the numbers
+# against SciPy/NumPy on a small study of two variants (tests/data/study_stats.toml, 15 s), its
+# outputs (JSON, CSV, /stats), bad files refused; and the report of the quick study
+# (configs/studies/quick.toml, the main job's, 2 to 6 minutes on 2 cores) built and checked by
+# tests/check_report.py. The parts share their study (a resource lock); label "stats", release
+# preset only (a study under the sanitizers takes too long; the analysis code runs under them
+# in test_analysis).
+foreach(part values outputs errors)
+  add_test(NAME stats_${part}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_stats.py $<TARGET_FILE:cdem>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/data/study_stats.toml
+                   ${CMAKE_CURRENT_BINARY_DIR}/stats_check ${part})
+  set_tests_properties(stats_${part} PROPERTIES TIMEOUT 900 LABELS stats
+                       RESOURCE_LOCK stats_check_study)
+endforeach()
+add_test(NAME stats_report_quick
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_stats.py $<TARGET_FILE:cdem>
+                 ${PROJECT_SOURCE_DIR}/configs/studies/quick.toml
+                 ${CMAKE_CURRENT_BINARY_DIR}/report_check report)
+set_tests_properties(stats_report_quick PROPERTIES TIMEOUT 1800 LABELS stats)

@@ -230,17 +230,20 @@ TEST(CrackGeometry, RowAlongSixtyDegreesGivesSixtyOrThirtyByLoadAxis) {
     const std::vector<Cell> row = line({0, 0}, 60, 41);
     CrackInput in = rdef(s, at_step(row, 7));
     const double extent = centre_distance(s, row.front(), row.back());
+    // signed: counter-clockwise from the axis, modulo 180° (an axis along −x is the axis along x)
     struct Case {
-        double ax, ay, angle;
+        double ax, ay, angle, signed_angle;
     };
-    for (const Case& c : {Case{1.0, 0.0, 60.0}, Case{0.0, 1.0, 30.0},
-                          Case{0.5, std::sqrt(3.0) / 2, 0.0}, Case{-1.0, 0.0, 60.0}}) {
+    for (const Case& c : {Case{1.0, 0.0, 60.0, 60.0}, Case{0.0, 1.0, 30.0, -30.0},
+                          Case{0.5, std::sqrt(3.0) / 2, 0.0, 0.0}, Case{-1.0, 0.0, 60.0, 60.0}}) {
         in.load_axis_x = c.ax, in.load_axis_y = c.ay;
         const CrackPattern cp = cdem::crack_pattern(s.p, s.b, in);
         ASSERT_EQ(cp.cracks.size(), 1u);
         const auto& k = cp.cracks[0];
         EXPECT_NEAR(k.mean_angle, c.angle, 1.0) << "axis " << c.ax << " " << c.ay << "\n"
                                                 << path_of(k);
+        EXPECT_NEAR(k.orientation, c.signed_angle, 1.0) << "axis " << c.ax << " " << c.ay;
+        EXPECT_EQ(k.mean_angle, std::abs(k.orientation));
         EXPECT_LE(k.tortuosity, 1.05);
         EXPECT_NEAR(k.length, extent, 2.0 * R);
         // all disks failed in the same step: the lowest index starts
@@ -502,7 +505,8 @@ TEST(CrackInitiation, DebondedRingStartsAtItsEarliestBond) {
 }
 
 // Sites at 30°, 150°, −30° and 210° around a hole are the same site by symmetry of the load:
-// all fold to 30° from the load axis along x, and to 60° from an axis along y.
+// all fold to 30° from the load axis along x, and to 60° from an axis along y. Signed, they keep
+// their polar angle from the axis, in (−180°, 180°].
 TEST(CrackInitiation, PolarAngleFoldsToTheFirstQuadrant) {
     const Circle hole{0.01, 0.02, 5.0 * R};
     Particles p;
@@ -522,6 +526,9 @@ TEST(CrackInitiation, PolarAngleFoldsToTheFirstQuadrant) {
             const auto& c = cp.cracks[k];
             EXPECT_EQ(c.initiation_step, static_cast<std::int64_t>(k) + 1); // equal size: by step
             EXPECT_NEAR(c.initiation_angle, expected, 1e-9) << angles[k] << "°";
+            const double axis = std::atan2(ay, ax) * 180.0 / pi;
+            EXPECT_NEAR(c.initiation_polar_angle, std::remainder(angles[k] - axis, 360.0), 1e-9)
+                << angles[k] << "°";
             EXPECT_EQ(c.initiation_inclusion, 0);
             EXPECT_NEAR(c.initiation_distance, R, 1e-15);
         }
