@@ -13,6 +13,7 @@ endif()
 option(CDEM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CDEM_BUILD_BENCH "Build the Google Benchmark suite" ON)
 option(CDEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CDEM_CHECK_STATE "Whole-state checks during runs by default (core/state_check.hpp)" OFF)
 
 # --- Dependencies: Debian 12 packages only (scripts/setup-debian.sh installs them) -------------
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

@@ -224,8 +224,9 @@ int failure_command(const cdem::RunSettings& settings, cdem::Specimen specimen,
 
 int run_command(const std::string& config_path, const std::string& output,
                 const std::vector<std::string>& overrides, bool json, bool quiet,
-                const std::string& png) {
-    const cdem::RunSettings settings = load_settings(config_path, overrides);
+                const std::string& png, bool check_state) {
+    cdem::RunSettings settings = load_settings(config_path, overrides);
+    settings.solver.check_state = settings.solver.check_state || check_state;
     check_output_folder(output);
     if (!png.empty())
         check_output_folder(png);
@@ -556,7 +557,7 @@ std::string study_note(const cdem::study::Progress& p, double elapsed) {
 }
 
 int study_command(const std::string& file, const std::string& dir, int threads, bool force,
-                  const std::string& shard, bool json, bool quiet) {
+                  const std::string& shard, bool json, bool quiet, bool check_state) {
     namespace st = cdem::study;
     st::ResolvedStudy study;
     st::RunOptions options;
@@ -569,6 +570,7 @@ int study_command(const std::string& file, const std::string& dir, int threads, 
     } catch (const st::StudyError& e) {
         throw BadInput(e.what());
     }
+    study.check_state = check_state;
     const bool mpi = st::launched_by_mpi() && st::mpi_available();
     cdem::app::ProgressBar bar("study " + study.definition.name, quiet || json);
     bar.every_item();
@@ -800,6 +802,12 @@ int main(int argc, char** argv) {
     run->add_option("--realisation", from_realisation, "with --from-study: the realisation id");
     run->add_option("--case", from_case, "with --from-study: the case of the cell");
     run->add_option("--variant", from_variant, "with --from-study: the variant of the cell");
+    bool run_check_state = false;
+    run->add_flag("--check-state", run_check_state,
+                  "check the whole state every loading.record_every steps (finite values, bond "
+                  "endpoints, no force through a broken bond; core/state_check.hpp): a "
+                  "violation stops the run with exit status 1" +
+                      std::string(CDEM_CHECK_STATE_DEFAULT ? " (on in this build)" : ""));
 
     auto* study = app.add_subcommand(
         "study", "Run a study: every realisation of its cases x variants to failure, on threads "
@@ -825,6 +833,10 @@ int main(int argc, char** argv) {
     study->add_flag("--force", study_force,
                     "replace another study (other definition hash) held by the folder");
     study->add_flag("--json", study_json, "print the outcome as JSON");
+    bool study_check_state = false;
+    study->add_flag("--check-state", study_check_state,
+                    "whole-state checks in every realisation (see run --check-state); a "
+                    "violation is recorded as the realisation's error");
     study->add_flag("-q,--quiet", study_quiet, "no progress");
 
     auto* collect = app.add_subcommand(
@@ -951,20 +963,21 @@ int main(int argc, char** argv) {
                 check_output_folder(output);
                 if (!png.empty())
                     check_output_folder(png);
-                const cdem::RunSettings s = study_realisation_settings(from_study, from_realisation,
-                                                                       from_case, from_variant);
+                cdem::RunSettings s = study_realisation_settings(from_study, from_realisation,
+                                                                 from_case, from_variant);
+                s.solver.check_state = s.solver.check_state || run_check_state;
                 return failure_command(s, make_specimen(s), output, png, json, quiet);
             }
             if (config_path.empty())
                 throw BadInput("run: a CONFIG file is required (or --from-study DIR)");
             if (run_seed)
                 overrides.push_back("packing.seed=" + std::to_string(*run_seed));
-            return run_command(config_path, output, overrides, json, quiet, png);
+            return run_command(config_path, output, overrides, json, quiet, png, run_check_state);
         }
         if (*study) {
             (void)study_resume; // the default behaviour; the flag says so on the command line
             return study_command(study_file, study_dir, study_threads, study_force, study_shard,
-                                 study_json, study_quiet);
+                                 study_json, study_quiet, study_check_state);
         }
         if (*collect)
             return collect_command(collect_dir);

@@ -19,6 +19,9 @@ add_library(cdem_core
   voronoi.cpp
   contact.cpp
   crack.cpp
-  tools.cpp)
+  tools.cpp
+  state_check.cpp)
 target_include_directories(cdem_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cdem_core PUBLIC cdem_flags Boost::headers Eigen3::Eigen OpenMP::OpenMP_CXX)
+# The state-checking mode on by default (core/state_check.hpp; the sanitizer preset's tests).
+target_compile_definitions(cdem_core PUBLIC CDEM_CHECK_STATE_DEFAULT=$<BOOL:${CDEM_CHECK_STATE}>)

@@ -5,6 +5,7 @@
 #include "interface.hpp"
 #include "mesoscale.hpp"
 #include "rdef.hpp"
+#include "state_check.hpp"
 #include "step.hpp"
 #include "tools.hpp"
 
@@ -448,6 +449,8 @@ FractureResult run_to_failure(const RunSettings& s, Specimen specimen, const Pro
             sample();
             if (progress)
                 progress(m.step, total);
+            if (s.solver.check_state)
+                require_consistent_state(m, out.failed);
             const double k = out.curve.back().kinetic;
             if (!std::isfinite(k) || !std::isfinite(f) ||
                 (external_work > 0.0 && k > s.failure.energy_blowup * external_work)) {

@@ -71,9 +71,17 @@ struct Damping {
     double viscous; // global viscous coefficient c [1/s]: F −= c m v
 };
 
+#ifndef CDEM_CHECK_STATE_DEFAULT
+#define CDEM_CHECK_STATE_DEFAULT 0
+#endif
+
 struct SolverSettings {
     double time_step_safety; // c_Δt, MODEL.md §4
     Damping damping;
+    // Whole-state checks during runs (core/state_check.hpp): not a config key, since checking
+    // changes no result; `--check-state` on the command line, on by default in builds with
+    // CDEM_CHECK_STATE (the sanitizer preset).
+    bool check_state = CDEM_CHECK_STATE_DEFAULT != 0;
 };
 
 struct StressSettings {

@@ -2,6 +2,7 @@
 
 #include "bonding.hpp"
 #include "specimen.hpp"
+#include "state_check.hpp"
 #include "static_solve.hpp"
 #include "step.hpp"
 
@@ -213,6 +214,8 @@ TensionResult run_uniaxial_tension(const RunSettings& s, Specimen specimen,
             sample();
             if (progress)
                 progress(m.step, total);
+            if (s.solver.check_state)
+                require_consistent_state(m);
             out.relaxed =
                 m.step >= loading_steps &&
                 unbalanced_force_ratio(m, m.boundaries[right]) < s.loading.relax_tolerance;

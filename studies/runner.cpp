@@ -184,8 +184,9 @@ io::RecordStamp run_realisation(const ResolvedStudy& study, const WorkItem& item
     FractureResult result;
     bool ran = false;
     try {
-        const RunSettings settings = realisation_settings(cell, seeds);
+        RunSettings settings = realisation_settings(cell, seeds);
         resolved = config::to_toml(settings, false);
+        settings.solver.check_state = settings.solver.check_state || study.check_state;
         const double limit = study.definition.time_limit;
         result =
             run_to_failure(settings, build_specimen(settings), [&](std::int64_t, std::int64_t) {

@@ -61,6 +61,9 @@ struct ResolvedStudy {
     std::string text;        // the self-contained definition STUDY_DIR/study.toml holds
     std::string hash;        // of that text: 16 hex digits
     std::string source;      // the study file it came from
+    // Whole-state checks in every realisation (`--check-state`, core/state_check.hpp), besides
+    // the build's default; not part of the definition: checking changes no result.
+    bool check_state = false;
 };
 
 // Reads a study file and resolves every cell (loading each case config with its overrides).

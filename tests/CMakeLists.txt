@@ -76,6 +76,7 @@ cdem_test(test_study)
 target_link_libraries(test_study PRIVATE cdem_study)
 cdem_test(test_stats)
 target_link_libraries(test_stats PRIVATE cdem_stats)
+cdem_test(test_state_check)
 cdem_test(test_analysis)
 target_link_libraries(test_analysis PRIVATE cdem_study)
 # `cdem stats` and `cdem report` through the command line (tests/check_stats.py): the numbers
