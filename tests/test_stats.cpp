@@ -504,6 +504,145 @@ TEST(TwoSample, MannWhitneyKsAndCohenMatchScipy) {
     EXPECT_EQ(ab.rank_biserial, -ba.rank_biserial);
 }
 
+// --- Exact small-sample tests ------------------------------------------------------------------
+
+// The samples of a case, from the flat fixture array.
+template <std::size_t N>
+std::span<const double> part(const std::array<double, N>& a, int offset, int size) {
+    return std::span<const double>(a).subspan(static_cast<std::size_t>(offset),
+                                              static_cast<std::size_t>(size));
+}
+
+// scipy.stats.ks_2samp: D within two ulps (SciPy's exact path reports h/L instead of
+// i/n₁ − j/n₂, a rounding apart); p_exact 1e-13 relative against the exact fraction counted with
+// big integers in the fixture script (the lattice recursion rounds O(n₁n₂) convex combinations
+// of positive terms: observed ≲ 4e-16), and 1e-12 (plus 1e-15 absolute, for p near 0) against
+// SciPy's method="exact" and default — the same recursion, observed bit for bit; the asymptotic
+// p_value unchanged (1e-11 as above).
+TEST(TwoSample, ExactKsMatchesScipyAndTheCountedFraction) {
+    for (const auto& c : fx::ks_exact_cases) {
+        const auto x = part(fx::ks_exact_values, c.x_off, c.n1);
+        const auto y = part(fx::ks_exact_values, c.y_off, c.n2);
+        const std::string n = "ks exact " + std::to_string(c.n1) + "x" + std::to_string(c.n2);
+        const KsTwoSample ks = ks_two_sample(x, y);
+        // SciPy's exact path reports D snapped to the lattice, h / lcm(n₁, n₂); d is i/n₁ − j/n₂.
+        expect_close(n + " D vs scipy's h/L", ks.d, c.d, 5e-16);
+        expect_close(n + " p_exact vs fraction", ks.p_exact, c.p_fraction, 1e-13);
+        expect_close(n + " p_exact vs scipy exact", ks.p_exact, c.p_exact, 1e-12, 1e-15);
+        expect_close(n + " p_value_auto vs scipy default", ks.p_value_auto, c.p_default, 1e-12,
+                     1e-15);
+        expect_close(n + " p_value (asymp) unchanged", ks.p_value, c.p_asymp, 1e-11, 1e-300);
+        // The exact law does not depend on which sample comes first.
+        EXPECT_EQ(ks_two_sample(y, x).p_exact, ks.p_exact) << n;
+    }
+    // D = 1 happens for the two arrangements with the samples apart: 2 / C(n₁ + n₂, n₁).
+    expect_close("ks exact D=1, 6x6 (2/924)", ks_two_sample_exact_p(6, 6, 1.0), 2.0 / 924.0, 1e-15);
+    expect_close("ks exact D=1, 5x7 (2/792)", ks_two_sample_exact_p(5, 7, 1.0), 2.0 / 792.0, 1e-15);
+    EXPECT_EQ(ks_two_sample_exact_p(7, 11, 0.0), 1.0);
+    EXPECT_EQ(ks_two_sample_exact_p(4, 4, 0.25), 1.0); // h = 1: every path leaves the diagonal
+    // Past SciPy's MAX_AUTO_N (on the larger size) the default is the asymptotic value.
+    std::vector<double> big(10001), small{-0.5, 0.25, 0.75};
+    for (std::size_t i = 0; i < big.size(); ++i)
+        big[i] = static_cast<double>(i) / 10000.0;
+    const KsTwoSample large = ks_two_sample(big, small);
+    EXPECT_TRUE(std::isnan(large.p_exact));
+    EXPECT_EQ(large.p_value_auto, large.p_value);
+    big.pop_back();
+    EXPECT_FALSE(std::isnan(ks_two_sample(big, small).p_exact));
+    EXPECT_THROW(ks_two_sample_exact_p(0, 3, 0.5), std::invalid_argument);
+}
+
+// scipy.stats.mannwhitneyu: U exact; the asymptotic p unchanged (1e-12 as above); p_exact 1e-14
+// relative against the exact fraction (integer counts, one division: a few ulps) and 1e-12
+// against SciPy's method="exact" and default (SciPy sums pmf values rounded one by one). NaN
+// where SciPy's "auto" is asymptotic: both sizes above 8, or ties.
+TEST(TwoSample, ExactMannWhitneyMatchesScipyAndTheCountedFraction) {
+    for (const auto& c : fx::mw_exact_cases) {
+        const auto x = part(fx::mw_exact_values, c.x_off, c.n1);
+        const auto y = part(fx::mw_exact_values, c.y_off, c.n2);
+        const std::string n = "mwu exact " + std::to_string(c.n1) + "x" + std::to_string(c.n2);
+        const MannWhitney mw = mann_whitney(x, y);
+        EXPECT_EQ(mw.u, c.u) << n;
+        expect_close(n + " p_value (asymptotic) unchanged", mw.p_value, c.p_asymp, 1e-12);
+        if (c.exact_used != 0) {
+            expect_close(n + " p_exact vs fraction", mw.p_exact, c.p_fraction, 1e-14);
+            expect_close(n + " p_exact vs scipy exact", mw.p_exact, c.p_exact, 1e-12);
+        } else {
+            EXPECT_TRUE(std::isnan(mw.p_exact)) << n;
+        }
+        expect_close(n + " p_value_auto vs scipy default", mw.p_value_auto, c.p_default, 1e-12);
+        const MannWhitney swapped = mann_whitney(y, x);
+        EXPECT_EQ(swapped.p_value_auto, mw.p_value_auto) << n;
+    }
+    // Closed forms: U = 0 with 5 and 5 values, 2 / C(10, 5); at the centre p = 1.
+    expect_close("mwu exact 5x5 U=0 (2/252)", mann_whitney_exact_p(5, 5, 0.0), 2.0 / 252.0, 1e-15);
+    EXPECT_EQ(mann_whitney_exact_p(6, 8, 24.0), 1.0);
+    EXPECT_EQ(mann_whitney_exact_p(3, 9, 4.0), mann_whitney_exact_p(9, 3, 23.0));
+    // SciPy takes the exact law at min(n₁, n₂) = 8 (its code tests n > 8, not n ≥ 8).
+    std::vector<double> a(8), b(8);
+    for (std::size_t i = 0; i < 8; ++i) {
+        a[i] = static_cast<double>(2 * i);
+        b[i] = static_cast<double>(2 * i) + 1.5;
+    }
+    EXPECT_FALSE(std::isnan(mann_whitney(a, b).p_exact));
+    // Counts past 10³⁰ are not attempted.
+    EXPECT_TRUE(std::isnan(mann_whitney_exact_p(100, 100, 4000.0)));
+    EXPECT_THROW(mann_whitney_exact_p(3, 4, 13.0), std::invalid_argument);
+}
+
+// scipy.stats.wilcoxon(x, y) on the pairs without NaN: n and w exact; the exact p-values are
+// dyadic fractions k/2ⁿ⁻¹ (n ≤ 50) computed exactly on both sides, so they must be equal (to
+// the counted fraction too); the normal approximation 1e-12 relative (Boost's erfc against
+// Cephes'); the matched rank-biserial 1e-15 (one division of exact sums); the median of the
+// differences exact (numpy's median, operation for operation).
+TEST(Paired, WilcoxonMatchesScipy) {
+    for (const auto& c : fx::wx_cases) {
+        const auto x = part(fx::wx_values, c.x_off, c.size);
+        const auto y = part(fx::wx_values, c.y_off, c.size);
+        const std::string n = "wilcoxon " + std::to_string(c.size) + " pairs";
+        const Wilcoxon w = wilcoxon_signed_rank(x, y);
+        EXPECT_EQ(w.n, static_cast<std::size_t>(c.n)) << n;
+        EXPECT_EQ(w.w, c.w) << n;
+        EXPECT_EQ(w.exact, c.exact != 0) << n;
+        if (w.exact) {
+            expect_close(n + " exact p", w.p_value, c.p, 0.0);
+            expect_close(n + " exact p vs fraction", w.p_value, c.p_fraction, 0.0);
+        } else {
+            expect_close(n + " normal-approximation p", w.p_value, c.p, 1e-12);
+        }
+        expect_close(n + " matched rank-biserial", w.matched_rank_biserial, c.rank_biserial, 1e-15);
+        EXPECT_EQ(w.median_difference, c.median_difference) << n;
+        // Swapping the samples mirrors the signs and keeps the test.
+        const Wilcoxon s = wilcoxon_signed_rank(y, x);
+        EXPECT_EQ(s.w, w.w) << n;
+        EXPECT_EQ(s.p_value, w.p_value) << n;
+        EXPECT_EQ(s.matched_rank_biserial, -w.matched_rank_biserial) << n;
+        EXPECT_EQ(s.median_difference, -w.median_difference) << n;
+    }
+    // With tied |d| and no zeros SciPy 1.10's default applies the no-ties exact law to int(W+);
+    // here (as in later SciPy) the tie-corrected normal approximation: the values differ.
+    const auto& tied = fx::wx_cases[7];
+    ASSERT_EQ(tied.exact, 0);
+    EXPECT_NE(wilcoxon_signed_rank(part(fx::wx_values, tied.x_off, tied.size),
+                                   part(fx::wx_values, tied.y_off, tied.size))
+                  .p_value,
+              tied.p_scipy_default);
+    // Closed forms: all six differences positive, 2 / 2⁶; the centre of the law, 1.
+    EXPECT_EQ(wilcoxon_exact_p(6, 0.0), 2.0 / 64.0);
+    EXPECT_EQ(wilcoxon_exact_p(6, 21.0), 2.0 / 64.0);
+    EXPECT_EQ(wilcoxon_exact_p(7, 14.0), 1.0);
+    EXPECT_THROW(wilcoxon_exact_p(4, 11.0), std::invalid_argument);
+    // All differences zero: nothing to test.
+    const std::vector<double> same{1.0, 2.0, 3.0};
+    const Wilcoxon none = wilcoxon_signed_rank(same, same);
+    EXPECT_EQ(none.n, 0u);
+    EXPECT_EQ(none.p_value, 1.0);
+    EXPECT_FALSE(none.exact);
+    const std::vector<double> two{1.0, 2.0}, nans{std::nan(""), std::nan("")};
+    EXPECT_THROW(wilcoxon_signed_rank(same, two), std::invalid_argument);
+    EXPECT_THROW(wilcoxon_signed_rank(two, nans), std::invalid_argument);
+}
+
 // --- Proportions ------------------------------------------------------------------------------
 
 // scipy.stats.binomtest(k, n).proportion_ci(method="wilson"): 1e-14 absolute (the same closed

@@ -17,6 +17,8 @@ finder and distributions, independently of the C++ code, and cross-checked numer
 import json
 import math
 import pathlib
+import warnings
+from fractions import Fraction
 
 import mpmath
 import numpy as np
@@ -480,6 +482,209 @@ def envelope(name, grid):
 envelope("env", out["env_grid"])
 envelope("env_custom", out["env_custom_grid"])
 
+# --- Exact small-sample tests (a third generator: the samples above keep their values) --------
+# Each case's samples go into one flat array (x then y), the case records its offsets and sizes.
+# Besides SciPy's values, the exact p-values are computed here from integer counts (Python's
+# big integers, fractions.Fraction), independently of SciPy and of the C++ code.
+rng3 = np.random.default_rng(SEED + 200)
+
+
+def exact_ks_fraction(n1, n2, d):
+    """P(D >= d): 1 - (lattice paths staying strictly inside the band) / C(n1 + n2, n1)."""
+    m, n = max(n1, n2), min(n1, n2)
+    g = math.gcd(m, n)
+    h = int(np.round(d * (m // g) * n))
+    if h == 0:
+        return Fraction(1)
+    mg, ng = m // g, n // g
+    col = [1 if mg * y < h else 0 for y in range(n + 1)]
+    for y in range(1, n + 1):
+        col[y] = col[y] and col[y - 1]
+    for x in range(1, m + 1):
+        new = [0] * (n + 1)
+        for y in range(n + 1):
+            if abs(ng * x - mg * y) < h:
+                new[y] = col[y] + (new[y - 1] if y > 0 else 0)
+        col = new
+    return 1 - Fraction(col[n], math.comb(m + n, n))
+
+
+def exact_mw_fraction(n1, n2, u):
+    """2 P(U >= max(u, n1 n2 - u)) from the counts of U (partitions in an n1 x n2 box)."""
+    m, n = min(n1, n2), max(n1, n2)
+    # counts[k] of U = k for m values among m + n: f(m, n, k) = f(m-1, n, k-n) + f(m, n-1, k)
+    f = {(0, b): [1] for b in range(n + 1)}
+    for a in range(1, m + 1):
+        f[(a, 0)] = [1]
+        for b in range(1, n + 1):
+            size = a * b + 1
+            c = [0] * size
+            for k, v in enumerate(f[(a - 1, b)]):
+                c[k + b] += v
+            for k, v in enumerate(f[(a, b - 1)]):
+                c[k] += v
+            f[(a, b)] = c
+    counts = f[(m, n)]
+    umax = int(max(u, n1 * n2 - u))
+    return min(Fraction(1), 2 * Fraction(sum(counts[umax:]), math.comb(m + n, m)))
+
+
+def exact_wilcoxon_fraction(n, r_plus):
+    counts = [1] + [0] * (n * (n + 1) // 2)
+    for k in range(1, n + 1):
+        for s in range(len(counts) - 1, k - 1, -1):
+            counts[s] += counts[s - k]
+    r = int(r_plus)
+    if r == (len(counts) - 1) // 2:
+        return Fraction(1)
+    low, high = sum(counts[:r + 1]), sum(counts[r:])
+    return min(Fraction(1), 2 * Fraction(min(low, high), 2 ** n))
+
+
+def has_ties(*samples):
+    v = np.concatenate([np.asarray(a, dtype=float) for a in samples])
+    return np.unique(v).size != v.size
+
+
+# Two-sample KS, exact: D = 1 at n = 6, 6 (p = 2/924), equal sizes (the reflection sum), unequal
+# sizes, ties, a tiny p (where SciPy's 1 - P_inside loses relative digits) and n1 n2 > 10000
+# (SciPy's method="auto" still exact: its switch is max(n1, n2) <= 10000).
+ks_specs = [
+    ("d1_6_6", rng3.normal(0.0, 1.0, 6), rng3.normal(8.0, 1.0, 6)),
+    ("equal_15", rng3.normal(0.0, 1.0, 15), rng3.normal(0.8, 1.0, 15)),
+    ("n7_11", rng3.normal(0.0, 1.0, 7), rng3.normal(1.0, 1.0, 11)),
+    ("n12_18", rng3.weibull(5.0, 12) * 140.0, rng3.weibull(5.0, 18) * 125.0),
+    ("ties_9_13", rng3.integers(0, 6, 9), rng3.integers(1, 8, 13)),
+    ("n30_25", rng3.normal(0.0, 1.0, 30), rng3.normal(0.3, 1.0, 25)),
+    ("tiny_p_20_24", rng3.normal(0.0, 1.0, 20), rng3.normal(2.5, 1.0, 24)),
+    ("n120_100", rng3.normal(0.0, 1.0, 120), rng3.normal(0.25, 1.0, 100)),
+]
+ks_values, ks_cases = [], []
+for name, a, b in ks_specs:
+    a, b = rounded(a, 3), rounded(b, 3)
+    k_default = stats.ks_2samp(a, b)
+    k_exact = stats.ks_2samp(a, b, method="exact")
+    k_asymp = stats.ks_2samp(a, b, method="asymp")
+    exact = exact_ks_fraction(len(a), len(b), k_exact.statistic)
+    # SciPy's default is its exact value here, within 2e-16 absolute of the exact fraction.
+    assert k_default.pvalue == k_exact.pvalue, name
+    assert abs(k_exact.pvalue - float(exact)) <= 2e-16 + 1e-13 * float(exact), name
+    ks_cases.append({"x_off": len(ks_values), "n1": len(a), "y_off": len(ks_values) + len(a),
+                     "n2": len(b), "d": float(k_exact.statistic),
+                     "p_exact": float(k_exact.pvalue), "p_default": float(k_default.pvalue),
+                     "p_fraction": float(exact), "p_asymp": float(k_asymp.pvalue)})
+    ks_values += a + b
+assert ks_cases[0]["d"] == 1.0 and ks_cases[0]["p_fraction"] == 2 / 924
+out["ks_exact_values"] = ks_values
+out["ks_exact_cases"] = ks_cases
+
+# Mann-Whitney, exact: SciPy's method="auto" takes the exact law when there are no ties and
+# min(n1, n2) <= 8 (its code: asymptotic if n1 > 8 and n2 > 8), so (8, 20) is exact and (9, 9)
+# and the tied (7, 7) are not (p_exact NaN there, exact_used 0).
+mw_specs = [
+    ("n6_9", rng3.normal(0.0, 1.0, 6), rng3.normal(1.2, 1.0, 9)),
+    ("n5_5", rng3.normal(0.0, 1.0, 5), rng3.normal(2.0, 1.0, 5)),
+    ("n8_20", rng3.normal(0.0, 1.0, 8), rng3.normal(0.7, 1.0, 20)),
+    ("n3_12", rng3.normal(0.0, 1.0, 3), rng3.normal(-0.5, 1.0, 12)),
+    ("n1_6", rng3.normal(5.0, 1.0, 1), rng3.normal(0.0, 1.0, 6)),
+    ("n4_60", rng3.normal(0.0, 1.0, 4), rng3.normal(0.6, 1.0, 60)),
+    ("n9_9", rng3.normal(0.0, 1.0, 9), rng3.normal(1.0, 1.0, 9)),
+    ("ties_7_7", rng3.integers(0, 5, 7), rng3.integers(1, 6, 7)),
+]
+mw_values, mw_cases = [], []
+for name, a, b in mw_specs:
+    a, b = rounded(a, 3), rounded(b, 3)
+    ties = has_ties(a, b)
+    assert ties == name.startswith("ties"), name
+    exact_used = (not ties) and min(len(a), len(b)) <= 8
+    r_default = stats.mannwhitneyu(a, b)
+    r_asymp = stats.mannwhitneyu(a, b, method="asymptotic")
+    r_exact = stats.mannwhitneyu(a, b, method="exact")
+    p_exact, p_fraction = math.nan, math.nan
+    if exact_used:
+        p_exact = float(r_exact.pvalue)
+        p_fraction = float(exact_mw_fraction(len(a), len(b), r_exact.statistic))
+        assert math.isclose(p_exact, p_fraction, rel_tol=1e-12), name
+        assert r_default.pvalue == r_exact.pvalue, name
+    else:
+        assert r_default.pvalue == r_asymp.pvalue, name
+    mw_cases.append({"x_off": len(mw_values), "n1": len(a), "y_off": len(mw_values) + len(a),
+                     "n2": len(b), "u": float(r_default.statistic),
+                     "p_asymp": float(r_asymp.pvalue), "p_exact": p_exact,
+                     "p_fraction": p_fraction, "p_default": float(r_default.pvalue),
+                     "exact_used": int(exact_used)})
+    mw_values += a + b
+out["mw_exact_values"] = mw_values
+out["mw_exact_cases"] = mw_cases
+
+
+# Wilcoxon signed-rank (paired): exact up to 50 pairs without zeros or tied |d|; the normal
+# approximation (tie-corrected, no continuity correction) with 51 pairs, with zero differences,
+# and with tied |d| (where SciPy 1.10's default still applies the exact law to int(W+): the
+# reference there is method="approx", and SciPy's default is recorded beside it); NaN pairs
+# dropped before SciPy sees them.
+def paired(n, shift, scale=1.0):
+    y = rng3.normal(10.0, 2.0, n)
+    return y + rng3.normal(shift, scale, n), y
+
+
+wx_specs = []
+y6 = rng3.normal(10.0, 2.0, 6)
+wx_specs.append(("all_positive_6", y6 + np.abs(rng3.normal(1.0, 0.5, 6)), y6))
+for name, n, shift in (("n10", 10, 0.3), ("n20", 20, 0.5), ("n30", 30, -0.4), ("n50", 50, 0.2),
+                       ("n51", 51, 0.2)):
+    wx_specs.append((name,) + paired(n, shift))
+yz = rounded(rng3.normal(10.0, 2.0, 16), 3)
+dz = rounded(rng3.normal(0.4, 1.0, 16), 3)
+for i in (2, 7, 11):
+    dz[i] = 0.0
+wx_specs.append(("zeros_16", [a + b for a, b in zip(yz, dz)], yz))
+yt = [float(v) for v in rng3.integers(5, 15, 14)]
+dt = [float(v) for v in rng3.choice([-3, -2, -1, 1, 2, 3, 4], 14)]
+wx_specs.append(("ties_14", [a + b for a, b in zip(yt, dt)], yt))
+xn, yn = paired(12, 0.6)
+xn, yn = list(xn), list(yn)
+xn[4] = math.nan
+yn[9] = math.nan
+wx_specs.append(("nan_12", xn, yn))
+
+wx_values, wx_cases = [], []
+for name, a, b in wx_specs:
+    digits = 3 if name.startswith(("ties", "zeros")) else 6  # 6: no tied |d| by chance
+    a, b = rounded(a, digits), rounded(b, digits)
+    keep = ~(np.isnan(a) | np.isnan(b))
+    xa, ya = np.asarray(a)[keep], np.asarray(b)[keep]
+    d = xa - ya
+    dn = d[d != 0]
+    zeros = dn.size < d.size
+    ties = np.unique(np.abs(dn)).size != dn.size
+    assert ties == name.startswith("ties") and zeros == name.startswith("zeros"), name
+    exact_used = d.size <= 50 and not zeros and not ties
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        r_default = stats.wilcoxon(xa, ya)
+        r_ref = stats.wilcoxon(xa, ya, method="exact" if exact_used else "approx")
+    ranks = stats.rankdata(np.abs(dn))
+    r_plus, r_minus = float(np.sum(ranks[dn > 0])), float(np.sum(ranks[dn < 0]))
+    assert r_ref.statistic == min(r_plus, r_minus), name
+    p_fraction = math.nan
+    if exact_used:
+        assert r_default.pvalue == r_ref.pvalue, name
+        p_fraction = float(exact_wilcoxon_fraction(dn.size, r_plus))
+        assert r_ref.pvalue == p_fraction, name  # SciPy's halvings are exact up to n = 50
+    elif not ties:
+        assert r_default.pvalue == r_ref.pvalue, name
+    wx_cases.append({"x_off": len(wx_values), "y_off": len(wx_values) + len(a), "size": len(a),
+                     "n": int(dn.size), "w": float(r_ref.statistic), "p": float(r_ref.pvalue),
+                     "p_fraction": p_fraction, "p_scipy_default": float(r_default.pvalue),
+                     "exact": int(exact_used),
+                     "rank_biserial": (r_plus - r_minus) / (r_plus + r_minus),
+                     "median_difference": float(np.median(d))})
+    wx_values += a + b
+out["wx_values"] = wx_values
+out["wx_cases"] = wx_cases
+
+
 out["versions"] = {"scipy": scipy.__version__, "numpy": np.__version__}
 
 
@@ -540,6 +745,19 @@ STRUCTS = {
                                     ("odds_ratio", "double"), ("p", "double")]),
     "needed_cases": ("NeededCase", [("mean", "double"), ("std", "double"), ("rel", "double"),
                                     ("level", "double"), ("n", "int")]),
+    "ks_exact_cases": ("KsExactCase", [("x_off", "int"), ("n1", "int"), ("y_off", "int"),
+                                       ("n2", "int"), ("d", "double"), ("p_exact", "double"),
+                                       ("p_default", "double"), ("p_fraction", "double"),
+                                       ("p_asymp", "double")]),
+    "mw_exact_cases": ("MwExactCase", [("x_off", "int"), ("n1", "int"), ("y_off", "int"),
+                                       ("n2", "int"), ("u", "double"), ("p_asymp", "double"),
+                                       ("p_exact", "double"), ("p_fraction", "double"),
+                                       ("p_default", "double"), ("exact_used", "int")]),
+    "wx_cases": ("WilcoxonCase", [("x_off", "int"), ("y_off", "int"), ("size", "int"),
+                                  ("n", "int"), ("w", "double"), ("p", "double"),
+                                  ("p_fraction", "double"), ("p_scipy_default", "double"),
+                                  ("exact", "int"), ("rank_biserial", "double"),
+                                  ("median_difference", "double")]),
 }
 
 
