@@ -241,6 +241,15 @@ const QuantityStats* find_quantity(const CellStats& c, const std::string& name) 
     return nullptr;
 }
 
+// Two variants of one case on the same packings and fibre layouts, realisation by realisation
+// (a study with paired_variants): their comparison can be paired.
+bool paired(const io::StudyCellData& a, const io::StudyCellData& b) {
+    return a.case_name == b.case_name && a.realisations == b.realisations && a.realisations > 0 &&
+           a.numbers.contains("packing_seed") && b.numbers.contains("packing_seed") &&
+           a.numbers.at("packing_seed") == b.numbers.at("packing_seed") &&
+           a.numbers.at("fibre_seed") == b.numbers.at("fibre_seed");
+}
+
 // Pairs of cells compared: the same variant in two cases (arrangements), and two variants of
 // one case; in cell order.
 std::vector<std::pair<std::size_t, std::size_t>> compared_pairs(const std::vector<CellStats>& c) {
@@ -293,6 +302,20 @@ StudyStats analyse(const io::StudyData& data, const AnalysisOptions& options,
                 q.mann_whitney = stats::mann_whitney(a, b);
                 q.ks = stats::ks_two_sample(a, b);
                 q.cohen_d = stats::cohen_d(a, b);
+            }
+            if (paired(ca, cb)) {
+                // realisation r of both variants ran on the same packing: the differences
+                // (NaN where either did not run or has no value, dropped by the test)
+                std::vector<double> x, y;
+                const auto &sa = ca.texts.at("status"), &sb = cb.texts.at("status");
+                for (std::size_t r = 0; r < ca.realisations; ++r) {
+                    const bool both = ran(sa[r]) && ran(sb[r]);
+                    x.push_back(both ? ca.numbers.at(name)[r] : nan);
+                    y.push_back(both ? cb.numbers.at(name)[r] : nan);
+                }
+                const stats::Wilcoxon w = stats::wilcoxon_signed_rank(x, y);
+                if (w.n > 0)
+                    q.wilcoxon = w;
             }
             s.comparisons.push_back(q);
         }
@@ -486,17 +509,30 @@ std::string to_json(const StudyStats& s) {
           << ", \"median_a\": " << number(q.median_a) << ", \"median_b\": " << number(q.median_b);
         if (q.mann_whitney)
             o << ", \"mann_whitney\": {\"U\": " << number(q.mann_whitney->u)
-              << ", \"p\": " << number(q.mann_whitney->p_value)
+              << ", \"p\": " << number(q.mann_whitney->p_value_auto)
+              << ", \"exact\": " << (std::isnan(q.mann_whitney->p_exact) ? "false" : "true")
+              << ", \"p_asymptotic\": " << number(q.mann_whitney->p_value)
               << ", \"common_language\": " << number(q.mann_whitney->cles)
               << ", \"rank_biserial\": " << number(q.mann_whitney->rank_biserial) << "}";
         else
             o << ", \"mann_whitney\": null";
         if (q.ks)
-            o << ", \"ks\": {\"D\": " << number(q.ks->d) << ", \"p\": " << number(q.ks->p_value)
-              << "}";
+            o << ", \"ks\": {\"D\": " << number(q.ks->d)
+              << ", \"p\": " << number(q.ks->p_value_auto)
+              << ", \"exact\": " << (std::isnan(q.ks->p_exact) ? "false" : "true")
+              << ", \"p_asymptotic\": " << number(q.ks->p_value) << "}";
         else
             o << ", \"ks\": null";
-        o << ", \"cohen_d\": " << number(q.cohen_d) << "}";
+        o << ", \"cohen_d\": " << number(q.cohen_d);
+        if (q.wilcoxon)
+            o << ", \"wilcoxon\": {\"n\": " << q.wilcoxon->n << ", \"W\": " << number(q.wilcoxon->w)
+              << ", \"p\": " << number(q.wilcoxon->p_value)
+              << ", \"exact\": " << (q.wilcoxon->exact ? "true" : "false")
+              << ", \"matched_rank_biserial\": " << number(q.wilcoxon->matched_rank_biserial)
+              << ", \"median_difference\": " << number(q.wilcoxon->median_difference) << "}";
+        else
+            o << ", \"wilcoxon\": null";
+        o << "}";
         first = false;
     }
     for (const OutcomeComparison& q : s.outcome_comparisons) {
@@ -632,10 +668,11 @@ std::string to_text(const StudyStats& s) {
               << " layouts, F " << general(v.f_statistic) << ", p " << general(v.p_value) << ")\n";
     }
     if (!s.comparisons.empty()) {
-        o << "\ncomparisons (Mann-Whitney U, two-sample KS, Cohen's d; effect sizes first):\n";
+        o << "\ncomparisons (Mann-Whitney U, two-sample KS, Cohen's d, effect sizes first; "
+             "p-values exact for small samples; variants on the same packings also paired):\n";
         o << "  " << padded("quantity", 28) << padded("a vs b", 44) << padded("median a/b", 18)
           << padded("P(a>b)", 8) << padded("rank-biserial", 14) << padded("d", 7)
-          << padded("p (MW)", 9) << padded("D (KS)", 8) << "p (KS)\n";
+          << padded("p (MW)", 9) << padded("D (KS)", 8) << padded("p (KS)", 9) << "\n";
         for (const QuantityComparison& q : s.comparisons) {
             const auto [k, unit] = display_scale(q.quantity);
             const std::string ab = cell_name(s.cells[q.a]) + " vs " + cell_name(s.cells[q.b]);
@@ -644,8 +681,12 @@ std::string to_text(const StudyStats& s) {
             if (q.mann_whitney)
                 o << padded(fixed(q.mann_whitney->cles, 2), 8)
                   << padded(fixed(q.mann_whitney->rank_biserial, 2), 14)
-                  << padded(fixed(q.cohen_d, 2), 7) << padded(general(q.mann_whitney->p_value), 9)
-                  << padded(fixed(q.ks->d, 2), 8) << general(q.ks->p_value);
+                  << padded(fixed(q.cohen_d, 2), 7)
+                  << padded(general(q.mann_whitney->p_value_auto), 9)
+                  << padded(fixed(q.ks->d, 2), 8) << padded(general(q.ks->p_value_auto), 9);
+            if (q.wilcoxon)
+                o << "paired: Wilcoxon p " << general(q.wilcoxon->p_value) << ", r "
+                  << fixed(q.wilcoxon->matched_rank_biserial, 2) << " (n " << q.wilcoxon->n << ")";
             else
                 o << "(too few values)";
             o << "\n";
@@ -726,7 +767,8 @@ std::vector<std::filesystem::path> write_csv_tables(const StudyStats& s,
         std::ofstream f = open("comparisons.csv");
         f << "quantity,case_a,variant_a,case_b,variant_b,n_a,n_b,mean_a,mean_b,median_a,"
              "median_b,mann_whitney_u,mann_whitney_p,common_language,rank_biserial,ks_d,ks_p,"
-             "cohen_d,interface_first_a,interface_first_b,fisher_p,odds_ratio\n";
+             "cohen_d,wilcoxon_n,wilcoxon_w,wilcoxon_p,matched_rank_biserial,median_difference,"
+             "interface_first_a,interface_first_b,fisher_p,odds_ratio\n";
         for (const QuantityComparison& q : s.comparisons) {
             const CellStats &a = s.cells[q.a], &b = s.cells[q.b];
             f << q.quantity << ',' << a.case_name << ',' << a.variant << ',' << b.case_name << ','
@@ -734,19 +776,28 @@ std::vector<std::filesystem::path> write_csv_tables(const StudyStats& s,
             for (double v : {q.mean_a, q.mean_b, q.median_a, q.median_b})
                 f << ',' << csv_number(v);
             if (q.mann_whitney)
-                for (double v : {q.mann_whitney->u, q.mann_whitney->p_value, q.mann_whitney->cles,
-                                 q.mann_whitney->rank_biserial, q.ks->d, q.ks->p_value})
+                for (double v :
+                     {q.mann_whitney->u, q.mann_whitney->p_value_auto, q.mann_whitney->cles,
+                      q.mann_whitney->rank_biserial, q.ks->d, q.ks->p_value_auto})
                     f << ',' << csv_number(v);
             else
                 f << ",,,,,,";
-            f << ',' << csv_number(q.cohen_d) << ",,,,\n";
+            f << ',' << csv_number(q.cohen_d);
+            if (q.wilcoxon)
+                f << ',' << q.wilcoxon->n << ',' << csv_number(q.wilcoxon->w) << ','
+                  << csv_number(q.wilcoxon->p_value) << ','
+                  << csv_number(q.wilcoxon->matched_rank_biserial) << ','
+                  << csv_number(q.wilcoxon->median_difference);
+            else
+                f << ",,,,,";
+            f << ",,,,\n";
         }
         for (const OutcomeComparison& q : s.outcome_comparisons) {
             const CellStats &a = s.cells[q.a], &b = s.cells[q.b];
             f << "first_mechanism," << a.case_name << ',' << a.variant << ',' << b.case_name << ','
-              << b.variant << ',' << q.n_a << ',' << q.n_b << ",,,,,,,,,,,," << q.interface_first_a
-              << ',' << q.interface_first_b << ',' << csv_number(q.fisher.p_value) << ','
-              << csv_number(q.fisher.odds_ratio) << '\n';
+              << b.variant << ',' << q.n_a << ',' << q.n_b << ",,,,,,,,,,,,,,,,,"
+              << q.interface_first_a << ',' << q.interface_first_b << ','
+              << csv_number(q.fisher.p_value) << ',' << csv_number(q.fisher.odds_ratio) << '\n';
         }
     }
     {

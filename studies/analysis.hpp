@@ -17,8 +17,10 @@
 // - the damage-probability map and the load–displacement envelope;
 // - for nested designs (several packings per fibre layout), the share of the variance from the
 //   layout and from the packing;
-// - comparisons of the loads between cells (Mann–Whitney, two-sample KS, Cohen's d) and of the
-//   first mechanism (Fisher's exact test).
+// - comparisons of the loads between cells (Mann–Whitney, two-sample KS, Cohen's d; p-values
+//   exact for small samples, as SciPy's defaults), paired by realisation for two variants of a
+//   case run on the same packings (Wilcoxon signed-rank), and of the first mechanism (Fisher's
+//   exact test).
 #pragma once
 
 #include "io/study_reader.hpp"
@@ -90,6 +92,9 @@ struct QuantityComparison {
     std::optional<stats::MannWhitney> mann_whitney;
     std::optional<stats::KsTwoSample> ks;
     double cohen_d = 0.0;
+    // paired cells (two variants of a case run on the same packings, paired_variants): the
+    // Wilcoxon signed-rank test on the per-realisation differences a − b
+    std::optional<stats::Wilcoxon> wilcoxon;
 };
 
 struct OutcomeComparison {

@@ -1023,20 +1023,27 @@ def build_html(study, out, figures, info):
         h.append("<p>Loads of two cells: Mann–Whitney U with its p, the common-language effect "
                  "size (probability that a realisation of a exceeds one of b) and the "
                  "rank-biserial correlation; the two-sample Kolmogorov–Smirnov D and p; "
-                 "Cohen's d (difference of the means over the pooled standard deviation).</p>")
+                 "Cohen's d (difference of the means over the pooled standard deviation). "
+                 "p-values are exact for small samples (SciPy's defaults). Two variants of a "
+                 "case run on the same packings are also compared pair by pair: the Wilcoxon "
+                 "signed-rank p and the matched-pairs rank-biserial correlation of a − b.</p>")
         rows = []
         for c in numeric:
             mw, ks = c.get("mann_whitney") or {}, c.get("ks") or {}
+            wx = c.get("wilcoxon") or {}
             rows.append([c.get("quantity"), f"{c['a']['case']}/{c['a']['variant']}",
                          f"{c['b']['case']}/{c['b']['variant']}", c.get("n_a", "—"),
                          c.get("n_b", "—"), kn(c.get("median_a")), kn(c.get("median_b")),
                          kn(c.get("mean_a")), kn(c.get("mean_b")), num(mw.get("U"), 4),
                          pval(mw.get("p")), num(mw.get("common_language"), 3),
                          num(mw.get("rank_biserial"), 3), num(ks.get("D"), 3),
-                         pval(ks.get("p")), num(c.get("cohen_d"), 3)])
+                         pval(ks.get("p")), num(c.get("cohen_d"), 3),
+                         pval(wx.get("p")) if wx else "—",
+                         num(wx.get("matched_rank_biserial"), 3) if wx else "—"])
         h.append(table(["quantity", "a", "b", "n a", "n b", "median a [kN]", "median b [kN]",
                         "mean a [kN]", "mean b [kN]", "U", "p (MW)", "common language",
-                        "rank-biserial", "KS D", "p (KS)", "Cohen d"], rows, left=3))
+                        "rank-biserial", "KS D", "p (KS)", "Cohen d", "paired p (Wilcoxon)",
+                        "paired rank-biserial"], rows, left=3))
     if mech:
         h.append("<p>First mechanism: the interface-first counts of two cells, the odds ratio "
                  "and Fisher's exact p.</p>")

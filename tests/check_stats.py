@@ -70,7 +70,7 @@ def prepared(cdem, toml, work):
     """The study run and its statistics computed once per WORK_DIR (ctest parts share it)."""
     folder = os.path.join(work, "study")
     if not os.path.exists(os.path.join(folder, "study.h5")):
-        run([cdem, "study", toml, "-o", folder, "-q"])
+        run([cdem, "study", toml, "-o", folder, "-q", "--check-state"])
     run([cdem, "stats", folder])
     return folder
 
@@ -214,13 +214,26 @@ def check_values(cdem, toml, work):
             xa, xb = xa[np.isfinite(xa)], xb[np.isfinite(xb)]
             if len(xa) < 2 or len(xb) < 2:
                 continue
-            mw = stats.mannwhitneyu(xa, xb, alternative="two-sided", method="asymptotic",
-                                    use_continuity=True)
+            # SciPy's defaults: exact p-values for small samples without ties
+            mw = stats.mannwhitneyu(xa, xb, alternative="two-sided")
             close("Mann-Whitney U", c["mann_whitney"]["U"], float(mw.statistic), 0.0)
             close("Mann-Whitney p", c["mann_whitney"]["p"], float(mw.pvalue), 1e-9)
-            ks = stats.ks_2samp(xa, xb, method="asymp")
+            mwa = stats.mannwhitneyu(xa, xb, alternative="two-sided", method="asymptotic")
+            close("Mann-Whitney p, asymptotic", c["mann_whitney"]["p_asymptotic"],
+                  float(mwa.pvalue), 1e-9)
+            ks = stats.ks_2samp(xa, xb)
             close("KS D", c["ks"]["D"], float(ks.statistic), 1e-15)
-            close("KS p", c["ks"]["p"], float(ks.pvalue), 1e-6, 1e-12)
+            close("KS p", c["ks"]["p"], float(ks.pvalue), 1e-9, 1e-15)
+            # two variants of a case on the same packings: paired by realisation
+            if a["case"] == b["case"]:
+                if c.get("wilcoxon") is None:
+                    fail("variants on the same packings and no paired test")
+                both = ra & rb
+                pa, pb = ta[q][()][both], tb[q][()][both]
+                keep = np.isfinite(pa) & np.isfinite(pb)
+                w = stats.wilcoxon(pa[keep], pb[keep])
+                close("Wilcoxon W", c["wilcoxon"]["W"], float(w.statistic), 0.0)
+                close("Wilcoxon p", c["wilcoxon"]["p"], float(w.pvalue), 1e-12)
     print("values: the statistics agree with SciPy/NumPy")
 
 
@@ -248,10 +261,14 @@ def check_outputs(cdem, toml, work):
         q = by[(r["case"], r["variant"])]["quantities"][r["quantity"]]
         if q["mean"] is not None and float(r["mean"]) != q["mean"]:
             fail(f"quantities.csv mean {r['mean']} != JSON {q['mean']} ({r['quantity']})")
-    for name in ("outcomes.csv", "comparisons.csv", "convergence.csv"):
+    for name in ("quantities.csv", "outcomes.csv", "comparisons.csv", "convergence.csv"):
         with open(os.path.join(folder, "stats", name)) as fh:
-            if len(list(csv.DictReader(fh))) == 0:
-                fail(f"{name} is empty")
+            table_rows = list(csv.reader(fh))
+        if len(table_rows) < 2:
+            fail(f"{name} is empty")
+        for k, r in enumerate(table_rows):
+            if len(r) != len(table_rows[0]):
+                fail(f"{name} row {k}: {len(r)} fields, the header {len(table_rows[0])}")
     if shutil.which("h5dump"):
         run(["h5dump", "-H", "-g", "/stats", os.path.join(folder, "study.h5")])
     # the same seed gives the same bytes; another seed other intervals, the same means
