@@ -684,11 +684,11 @@ std::string to_text(const StudyStats& s) {
                   << padded(fixed(q.cohen_d, 2), 7)
                   << padded(general(q.mann_whitney->p_value_auto), 9)
                   << padded(fixed(q.ks->d, 2), 8) << padded(general(q.ks->p_value_auto), 9);
+            else
+                o << "(too few values)";
             if (q.wilcoxon)
                 o << "paired: Wilcoxon p " << general(q.wilcoxon->p_value) << ", r "
                   << fixed(q.wilcoxon->matched_rank_biserial, 2) << " (n " << q.wilcoxon->n << ")";
-            else
-                o << "(too few values)";
             o << "\n";
         }
         for (const OutcomeComparison& q : s.outcome_comparisons) {
