@@ -28,6 +28,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -766,6 +767,14 @@ cdem::RunSettings study_realisation_settings(const std::string& dir, std::int64_
 } // namespace
 
 int main(int argc, char** argv) {
+    // A file-size limit (ulimit -f) would kill the process with SIGXFSZ in the middle of a
+    // write; ignored, the write fails with EFBIG and the error is reported like a full disk
+    // (the atomic writers remove their temporary; nothing complete is lost).
+    std::signal(SIGXFSZ, SIG_IGN);
+    // HDF5 closes what is still open when the process exits; a file whose write failed (a full
+    // disk) cannot be closed, and HDF5 1.10 crashes trying again at exit. Every file cdem opens
+    // is closed by its owner (RAII), so the exit-time sweep has nothing else to do.
+    H5dont_atexit();
     CLI::App app{"cdem: cohesive-beam DEM for crack initiation and propagation in heterogeneous "
                  "brittle media (MODEL.md)"};
     app.require_subcommand(1);

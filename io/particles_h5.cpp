@@ -318,6 +318,14 @@ void write_atomically(const std::filesystem::path& path, const std::function<voi
         sync_file(partial);
         std::filesystem::rename(partial, path);
         sync_file(path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path());
+    } catch (const h5::H5Error& e) {
+        std::error_code ignored;
+        std::filesystem::remove(partial, ignored);
+        std::filesystem::remove(xdmf_path(path), ignored);
+        // the usual causes first: the library's message names the temporary only
+        throw h5::H5Error("cannot write " + path.string() + " (" + e.what() +
+                          "): is the disk full, a file-size limit reached or the folder not "
+                          "writable? Nothing was written under that name");
     } catch (...) {
         std::error_code ignored;
         std::filesystem::remove(partial, ignored);

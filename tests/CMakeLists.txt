@@ -65,7 +65,7 @@ add_test(NAME h5py_reads_the_failure_file
 # another study's folder refused; the layout of study.h5. Label "study": release preset only
 # (under the sanitizers a realisation of the tiny study takes 10 s, and these parts run dozens;
 # the runner's code runs under them in test_study).
-foreach(part threads shards resume mpi failure rerun refuse layout)
+foreach(part threads shards resume mpi failure rerun refuse layout diskfull)
   add_test(NAME study_${part}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_study.py $<TARGET_FILE:cdem>
                    ${CMAKE_CURRENT_SOURCE_DIR}/data/study_tiny.toml

@@ -5,7 +5,7 @@ count, shard split, MPI rank count or interruption history; a failing realisatio
 a realisation re-runs alone bit for bit; another study's folder is refused.
 
 Usage: tests/check_study.py CDEM STUDY.toml WORK_DIR PART [--seed S] [--kills K]
-PART: threads | shards | resume | mpi | failure | rerun | refuse | layout
+PART: threads | shards | resume | mpi | failure | rerun | refuse | layout | diskfull
 
 Two runs are compared dataset by dataset and attribute by attribute (the bytes of each array):
 every record file of the study folder and study.h5, leaving out only /provenance, the
@@ -316,13 +316,61 @@ def part_layout(args):
     print(f"study.h5 layout: {len(columns)} columns, ragged curves, events, paths, failed disks")
 
 
+def part_diskfull(args):
+    """Output that cannot be written (a file-size limit, as a full disk): the study stops with a
+    clear error naming the file, exit status 1; no temporary is left, every record present is
+    valid; once the limit is lifted the same command completes it, with the results of an
+    uninterrupted run."""
+    import resource
+    ref = reference(args)
+    out = os.path.join(args.work, "limited")
+    sizes = [os.path.getsize(os.path.join(ref, r)) for r in records_of(ref) if r.endswith(".h5")]
+    # (a file-size limit is per file) room for the records of the failing realisations, not for
+    # those of the runs
+    limit = (min(sizes) + max(sizes)) // 2
+
+    def limited():
+        resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
+
+    cmd = [args.cdem, "study", args.study, "-o", out, "--quiet", "--threads", "1"]
+    print("$", " ".join(cmd), f"(file size limit {limit} bytes)", flush=True)
+    p = subprocess.run(cmd, capture_output=True, text=True, preexec_fn=limited)
+    print(p.stderr.strip())
+    if p.returncode != 1:
+        fail(f"exit status {p.returncode} with the output limited, expected 1")
+    if "error:" not in p.stderr or out not in p.stderr:
+        fail(f"the error does not name the file it could not write: {p.stderr}")
+    left = [r for r in records_of(out) if r.endswith(".partial")]
+    if left or os.path.exists(os.path.join(out, "study.h5.partial")):
+        fail(f"temporaries left after the failed write: {left}")
+    # whatever records are there are whole (the next run keeps them)
+    kept = [r for r in records_of(out) if r.endswith(".h5")]
+    print(f"{len(kept)} records written before the limit")
+    p = run([args.cdem, "study", args.study, "-o", out, "--threads", "1"])
+    if f"{len(kept)} already recorded" not in p.stdout:
+        fail(f"the resumed run did not keep the {len(kept)} records: {p.stdout}")
+    compare_studies(ref, out)
+    # collect under the limit: study.h5 is refused whole, the old one stays readable
+    before = open(os.path.join(out, "study.h5"), "rb").read()
+    cmd = [args.cdem, "collect", out]
+    p = subprocess.run(cmd, capture_output=True, text=True,
+                       preexec_fn=lambda: resource.setrlimit(resource.RLIMIT_FSIZE, (4096, 4096)))
+    print(p.stderr.strip())
+    if p.returncode == 0:
+        fail("collect succeeded under a 4 kB file size limit")
+    if open(os.path.join(out, "study.h5"), "rb").read() != before:
+        fail("a failed collect changed study.h5")
+    if os.path.exists(os.path.join(out, "study.h5.partial")):
+        fail("a failed collect left study.h5.partial")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("cdem")
     ap.add_argument("study")
     ap.add_argument("work")
     ap.add_argument("part", choices=["threads", "shards", "resume", "mpi", "failure", "rerun",
-                                     "refuse", "layout"])
+                                     "refuse", "layout", "diskfull"])
     ap.add_argument("--seed", type=int, default=int(os.environ.get("CDEM_TEST_SEED", "20261216")))
     ap.add_argument("--kills", type=int, default=6)
     args = ap.parse_args()
