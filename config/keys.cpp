@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <sstream>
 
@@ -17,6 +18,23 @@ bool Range::contains(double v) const {
     return true;
 }
 
+bool Range::contains_integer(std::int64_t v) const {
+    // A double bound b compares with v exactly as the integer ceil(b) (min) or floor(b) (max);
+    // bounds beyond the int64 range cannot be reached by v.
+    constexpr double two_63 = 9223372036854775808.0;
+    if (min) {
+        const double b = min_open ? std::floor(*min) + 1.0 : std::ceil(*min);
+        if (b >= two_63 || (b > -two_63 && v < static_cast<std::int64_t>(b)))
+            return false;
+    }
+    if (max) {
+        const double b = max_open ? std::ceil(*max) - 1.0 : std::floor(*max);
+        if (b < -two_63 || (b < two_63 && v > static_cast<std::int64_t>(b)))
+            return false;
+    }
+    return true;
+}
+
 std::string format_number(double v) {
     char buf[64];
     auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
@@ -25,6 +43,28 @@ std::string format_number(double v) {
     if (s.find_first_of(".eEn") == std::string::npos)
         s += ".0";
     return s;
+}
+
+std::string quote_string(std::string_view text) {
+    std::string q = "\"";
+    for (const char c : text) {
+        const auto u = static_cast<unsigned char>(c);
+        if (c == '"' || c == '\\') {
+            q += '\\';
+            q += c;
+        } else if (c == '\n') {
+            q += "\\n";
+        } else if (c == '\t') {
+            q += "\\t";
+        } else if (u < 0x20 || u == 0x7f) {
+            char buf[8];
+            std::snprintf(buf, sizeof buf, "\\u%04x", u);
+            q += buf;
+        } else {
+            q += c; // UTF-8 bytes pass through: the text was read as valid UTF-8
+        }
+    }
+    return q + "\"";
 }
 
 std::string Range::describe(bool integer) const {
@@ -429,15 +469,8 @@ std::string format_value(const Target& t) {
                 return std::to_string(*field);
             else if constexpr (std::is_same_v<T, bool>)
                 return *field ? "true" : "false";
-            else {
-                std::string q = "\"";
-                for (char c : *field) {
-                    if (c == '"' || c == '\\')
-                        q += '\\';
-                    q += c;
-                }
-                return q + "\"";
-            }
+            else
+                return quote_string(*field);
         },
         t);
 }

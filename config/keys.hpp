@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <variant>
 #include <vector>
 
@@ -18,6 +19,9 @@ struct Range {
     std::optional<double> min, max;
     bool min_open = false, max_open = false; // strict bound when true
     [[nodiscard]] bool contains(double v) const;
+    // Exact for integer keys, whose bounds are integers: 9000000000000000001 rounds to the double
+    // 9e18, yet is above a bound of 9e18.
+    [[nodiscard]] bool contains_integer(std::int64_t v) const;
     // e.g. "0.0 <= value < 1.0"; integer bounds as integers ("2 <= value <= 1000000, integer")
     [[nodiscard]] std::string describe(bool integer = false) const;
 };
@@ -43,6 +47,11 @@ RunSettings defaults();
 
 // Shortest text that reads back to the same double, always with a decimal point or exponent.
 std::string format_number(double v);
+
+// `text` as a TOML basic string, which is also a JSON string: quotes and backslashes escaped, and
+// control characters (a string read from "\n" or "\u0001" holds them), which neither format
+// accepts raw.
+std::string quote_string(std::string_view text);
 
 // The settings as TOML: every key, in declaration order; with_docs adds unit, range and doc as
 // comments. Numbers are written in their shortest exact form, so reading the text back gives the

@@ -44,6 +44,12 @@ std::string unknown_key_message(const std::string& path, const std::vector<Key>&
     const Key* nearest = nullptr;
     std::size_t best = 4; // suggest only close spellings
     for (const auto& k : keys) {
+        // The difference of the lengths bounds the distance from below: a long unknown key is
+        // not compared letter by letter with every key (quadratic work in its length).
+        const std::size_t length_gap =
+            path.size() > k.path.size() ? path.size() - k.path.size() : k.path.size() - path.size();
+        if (length_gap >= best)
+            continue;
         const std::size_t d = edit_distance(path, k.path);
         if (d < best)
             best = d, nearest = &k;
@@ -127,7 +133,13 @@ void assign(const Key& key, const toml::node& node, const std::string& at) {
                          (std::is_same_v<T, std::int64_t> ? "an integer" : "a number") + ", got " +
                          describe_node(node));
                 }
-                if (!key.range.contains(number)) {
+                const bool in_range = [&] {
+                    if constexpr (std::is_same_v<T, std::int64_t>)
+                        return key.range.contains_integer(*field);
+                    else
+                        return key.range.contains(number);
+                }();
+                if (!in_range) {
                     const std::string text = describe_node(node);
                     const bool dimensionless = key.unit == "1" || key.unit == "-";
                     fail("= " + text.substr(text.find(' ') + 1) +
@@ -202,15 +214,16 @@ void apply_override(const std::string& assignment, const std::vector<Key>& keys)
 // `phase`; its other tables (the calibration record) are provenance and are not read.
 void apply_material_file(const std::filesystem::path& file, const std::string& phase,
                          const std::string& named_by, const std::vector<Key>& keys) {
-    std::ifstream in(file, std::ios::binary);
-    if (!in)
-        throw ConfigError(named_by + ": cannot open the material file " + file.string() +
+    std::string text;
+    try {
+        text = read_text(file, "material file");
+    } catch (const ConfigError& e) {
+        throw ConfigError(named_by + ": " + e.what() +
                           " (written by `cdem calibrate`; a relative path is taken from the "
                           "config file's folder)");
-    std::ostringstream text;
-    text << in.rdbuf();
+    }
     const std::string source = file.string();
-    const toml::table table = parse(text.str(), source);
+    const toml::table table = parse(text, source);
     const toml::node* material = table.get("material");
     if (!material || !material->is_table())
         throw ConfigError(source + ": a material file needs a [material] table (density, "
@@ -268,14 +281,30 @@ RunSettings load_text(std::string_view text, std::string_view source,
     return s;
 }
 
-RunSettings load_file(const std::filesystem::path& file,
-                      const std::vector<std::string>& overrides) {
+std::string read_text(const std::filesystem::path& file, const std::string& what) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(file, ec))
+        throw ConfigError(file.string() + ": is a folder, not a " + what);
     std::ifstream in(file, std::ios::binary);
     if (!in)
-        throw ConfigError(file.string() + ": cannot open the config file");
-    std::ostringstream text;
-    text << in.rdbuf();
-    return load_text(text.str(), file.string(), overrides, file.parent_path());
+        throw ConfigError(file.string() + ": cannot open the " + what);
+    // Read in bounded chunks: a device or pipe that never ends must not take all the memory.
+    std::string text;
+    char chunk[1 << 16];
+    while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
+        text.append(chunk, static_cast<std::size_t>(in.gcount()));
+        if (text.size() > max_file_bytes)
+            throw ConfigError(file.string() + ": longer than " +
+                              std::to_string(max_file_bytes >> 20) + " MiB: not a " + what);
+    }
+    if (in.bad())
+        throw ConfigError(file.string() + ": cannot read the " + what);
+    return text;
+}
+
+RunSettings load_file(const std::filesystem::path& file,
+                      const std::vector<std::string>& overrides) {
+    return load_text(read_text(file, "config file"), file.string(), overrides, file.parent_path());
 }
 
 } // namespace cdem::config

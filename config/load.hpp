@@ -5,6 +5,7 @@
 
 #include "core/settings.hpp"
 
+#include <cstddef>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -17,6 +18,12 @@ class ConfigError : public std::runtime_error {
   public:
     using std::runtime_error::runtime_error;
 };
+
+// The text of a config, material or study file; `what` names it in messages ("config file").
+// A folder, or anything longer than max_file_bytes (/dev/zero, a wrong path), is a ConfigError
+// rather than a read that never ends.
+inline constexpr std::size_t max_file_bytes = 16 << 20;
+std::string read_text(const std::filesystem::path& file, const std::string& what);
 
 // Defaults, then the file's keys, then the overrides in order.
 RunSettings load_file(const std::filesystem::path& file,

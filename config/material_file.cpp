@@ -9,16 +9,6 @@ namespace cdem::config {
 
 namespace {
 
-std::string quoted(const std::string& s) {
-    std::string q = "\"";
-    for (char c : s) {
-        if (c == '"' || c == '\\')
-            q += '\\';
-        q += c;
-    }
-    return q + "\"";
-}
-
 std::string toml_stat(const Statistic& s) {
     return "{ mean = " + format_number(s.mean) + ", std = " + format_number(s.std) + " }";
 }
@@ -52,7 +42,7 @@ std::string material_toml(const MaterialRecord& m) {
     const CalibrationResult& r = *m.result;
     const CalibrationSettings& c = s.calibration;
     std::ostringstream o;
-    o << "# cdem material " << quoted(m.name)
+    o << "# cdem material " << quote_string(m.name)
       << ": calibrated micro parameters of the cohesive beams (MODEL.md §5).\n"
       << "# Written by: " << m.command << "\n"
       << "# Runs read the [material] table: [matrix] file = \"<this file>\" (or [fibre]).\n"
@@ -64,13 +54,13 @@ std::string material_toml(const MaterialRecord& m) {
       << "strength = " << format_number(r.strength) << "\n"
       << "youngs_modulus = " << format_number(c.youngs_modulus) << "\n\n"
       << "[calibration]\n"
-      << "name = " << quoted(m.name) << "\n"
+      << "name = " << quote_string(m.name) << "\n"
       << "ok = " << (r.ok ? "true" : "false") << "\n";
     if (!r.ok)
-        o << "failure = " << quoted(r.failure) << "\n";
+        o << "failure = " << quote_string(r.failure) << "\n";
     o << "packings = " << r.packings.size() << "\n"
-      << "strain_measure = " << quoted(c.strain_measure) << "\n"
-      << "curves_file = " << quoted(m.curves_file) << "\n\n"
+      << "strain_measure = " << quote_string(c.strain_measure) << "\n"
+      << "curves_file = " << quote_string(m.curves_file) << "\n\n"
       << "[calibration.target]\n"
       << "youngs_modulus = " << format_number(c.youngs_modulus) << "\n"
       << "poisson_ratio = " << format_number(c.poisson_ratio) << "\n"
@@ -106,8 +96,8 @@ std::string material_json(const MaterialRecord& m) {
     const CalibrationResult& r = *m.result;
     const CalibrationSettings& c = m.settings->calibration;
     std::ostringstream o;
-    o << "{\"name\": " << quoted(m.name) << ", \"ok\": " << (r.ok ? "true" : "false")
-      << ", \"failure\": " << quoted(r.failure)
+    o << "{\"name\": " << quote_string(m.name) << ", \"ok\": " << (r.ok ? "true" : "false")
+      << ", \"failure\": " << quote_string(r.failure)
       << ", \"density\": " << json_number(m.settings->matrix.density)
       << ", \"beam_modulus\": " << json_number(r.beam_modulus)
       << ", \"beam_radius_ratio\": " << json_number(r.radius_ratio)
@@ -121,7 +111,7 @@ std::string material_json(const MaterialRecord& m) {
       << ", \"youngs_modulus_affine\": " << json_stat(r.youngs_modulus_affine)
       << ", \"poisson_ratio_affine\": " << json_stat(r.poisson_ratio_affine)
       << ", \"tensile_strength\": " << json_stat(r.tensile_strength) << "}"
-      << ", \"curves_file\": " << quoted(m.curves_file) << "}";
+      << ", \"curves_file\": " << quote_string(m.curves_file) << "}";
     return o.str();
 }
 

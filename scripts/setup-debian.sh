@@ -16,6 +16,8 @@ packages=(
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   # formatting and static checks
   clang-format
+  # fuzzing (scripts/fuzz.sh): clang 14 and its libFuzzer and sanitizer runtimes
+  clang libclang-rt-14-dev
   # report figures and test fixtures (Debian's python3, not another interpreter on PATH)
   python3 python3-numpy python3-h5py python3-scipy python3-matplotlib
 )

@@ -8,7 +8,6 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <fstream>
 #include <set>
 #include <sstream>
 
@@ -125,7 +124,10 @@ StudyDefinition parse_definition(const toml::table& root, const std::string& sou
         } else if (k == "time_limit") {
             if (!node.is_number())
                 r.fail(node, full, "a number of seconds >= 0 (0: no limit)");
-            d.time_limit = *node.value<double>();
+            // value<double>() is empty for an integer beyond 2^53, which no double holds exactly.
+            d.time_limit = node.is_integer()
+                               ? static_cast<double>(*node.value_exact<std::int64_t>())
+                               : *node.value_exact<double>();
             if (!(d.time_limit >= 0.0))
                 r.fail(node, full, "a number of seconds >= 0 (0: no limit)");
         } else {
@@ -257,13 +259,18 @@ std::string definition_text(const StudyDefinition& d, const std::vector<Cell>& c
 } // namespace
 
 ResolvedStudy load_study(const std::filesystem::path& file) {
-    const std::string source = file.string();
-    std::ifstream in(file);
-    if (!in)
-        throw StudyError(source + ": cannot read the study file");
-    std::stringstream buffer;
-    buffer << in.rdbuf();
-    const toml::table root = parse_toml(buffer.str(), source);
+    std::string text;
+    try {
+        text = config::read_text(file, "study file");
+    } catch (const config::ConfigError& e) {
+        throw StudyError(e.what());
+    }
+    return load_study_text(text, file.string(), file.parent_path());
+}
+
+ResolvedStudy load_study_text(const std::string& text, const std::string& source,
+                              const std::filesystem::path& base) {
+    const toml::table root = parse_toml(text, source);
     if (root.contains("cell"))
         throw StudyError(source + ": [[cell]] belongs to a study folder's study.toml; a study "
                                   "file has [study], [[case]] and [[variant]]");
@@ -272,7 +279,6 @@ ResolvedStudy load_study(const std::filesystem::path& file) {
     out.definition = parse_definition(root, source);
     out.definition.cases = parse_cases(root, source);
     out.definition.variants = parse_variants(root, source);
-    const std::filesystem::path base = file.parent_path();
     for (const CaseEntry& c : out.definition.cases) {
         const std::filesystem::path config = base / c.config;
         for (const VariantEntry& v : out.definition.variants) {

@@ -65,6 +65,9 @@ struct ResolvedStudy {
 
 // Reads a study file and resolves every cell (loading each case config with its overrides).
 ResolvedStudy load_study(const std::filesystem::path& file);
+// The same from text; `source` names it in messages, case configs are taken relative to `base`.
+ResolvedStudy load_study_text(const std::string& text, const std::string& source,
+                              const std::filesystem::path& base);
 // Reads the self-contained definition a study folder holds (what load_study wrote as `text`).
 ResolvedStudy read_definition(const std::string& text, const std::string& source);
 

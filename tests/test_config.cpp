@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -52,7 +53,7 @@ TEST(Config, EveryKeyIsDocumentedAndItsDefaultIsAccepted) {
             EXPECT_TRUE(key.range.contains(*d)) << key.path;
         }
         if (const auto* i = std::get_if<std::int64_t>(&key.default_value)) {
-            EXPECT_TRUE(key.range.contains(static_cast<double>(*i))) << key.path;
+            EXPECT_TRUE(key.range.contains_integer(*i)) << key.path;
         }
     }
 }
@@ -254,6 +255,70 @@ TEST(Config, ShippedMaterialsAreCalibratedAndLoad) {
         const auto s = cdem::config::load_text("[matrix]\nfile = \"" + file + "\"\n", "cfg.toml");
         EXPECT_GT(s.matrix.beam_modulus, 0.0) << material;
         EXPECT_NE(s.matrix.beam_modulus, cdem::config::defaults().matrix.beam_modulus) << material;
+    }
+}
+
+// --- inputs the fuzzer (tests/fuzz) found; each has its input in tests/fuzz/corpus/config ----
+
+TEST(Config, StringsWithControlCharactersRoundTripThroughTheResolvedToml) {
+    const auto s = cdem::config::load_text(
+        "[specimen]\nfile = \"a\\nb\\tc\\u0001\\u007f\\\"\\\\\"\n", "cfg.toml");
+    EXPECT_EQ(s.specimen.file, "a\nb\tc\x01\x7f\"\\");
+    const std::string text = cdem::config::to_toml(s, false);
+    const auto back = cdem::config::load_text(text, "resolved.toml");
+    EXPECT_EQ(back.specimen.file, s.specimen.file);
+    EXPECT_EQ(cdem::config::quote_string("a\nb\x01\x7f"), "\"a\\nb\\u0001\\u007f\"");
+}
+
+TEST(Config, LongUnknownKeyIsReportedWithoutQuadraticWork) {
+    const std::string key(1 << 16, 'k');
+    const auto start = std::chrono::steady_clock::now();
+    const auto e = error_of("[solver]\n" + key + " = 1\n");
+    const std::chrono::duration<double> took = std::chrono::steady_clock::now() - start;
+    EXPECT_CONTAINS(e, "unknown key 'solver.kkkk");
+    EXPECT_EQ(e.find("did you mean"), std::string::npos);
+    EXPECT_LT(took.count(), 2.0); // it was minutes under the sanitizers
+}
+
+TEST(Config, IntegerBoundsAreExactBeyondTheDoublePrecision) {
+    // 9000000000000000001 rounds to the double 9e18, the bound of packing.seed.
+    EXPECT_CONTAINS(error_of("[packing]\nseed = 9000000000000000001\n"),
+                    "key 'packing.seed' = 9000000000000000001 is out of range; accepted: 0 <= "
+                    "value <= 9000000000000000000, integer");
+    EXPECT_EQ(
+        cdem::config::load_text("[packing]\nseed = 9000000000000000000\n", "cfg.toml").packing.seed,
+        9'000'000'000'000'000'000);
+    EXPECT_CONTAINS(error_of("", {"fibres.seed=9223372036854775807"}), "is out of range");
+    cdem::config::Range open{0.5, 3.0, true, true}; // 0.5 < value < 3
+    EXPECT_FALSE(open.contains_integer(0));
+    EXPECT_TRUE(open.contains_integer(1));
+    EXPECT_TRUE(open.contains_integer(2));
+    EXPECT_FALSE(open.contains_integer(3));
+}
+
+TEST_F(MaterialFile, AFolderOrAFileThatNeverEndsIsAnError) {
+    const auto folder = write("a.toml", "[matrix]\nfile = \".\"\n");
+    try {
+        cdem::config::load_file(folder);
+        FAIL() << "no error";
+    } catch (const ConfigError& e) {
+        EXPECT_CONTAINS(e.what(), "matrix.file");
+        EXPECT_CONTAINS(e.what(), "is a folder, not a material file");
+    }
+    if (!std::filesystem::exists("/dev/zero"))
+        GTEST_SKIP() << "no /dev/zero";
+    const auto endless = write("b.toml", "[matrix]\nfile = \"/dev/zero\"\n");
+    try {
+        cdem::config::load_file(endless);
+        FAIL() << "no error";
+    } catch (const ConfigError& e) {
+        EXPECT_CONTAINS(e.what(), "/dev/zero: longer than 16 MiB: not a material file");
+    }
+    try {
+        cdem::config::load_file("/dev/zero");
+        FAIL() << "no error";
+    } catch (const ConfigError& e) {
+        EXPECT_CONTAINS(e.what(), "/dev/zero: longer than 16 MiB: not a config file");
     }
 }
 

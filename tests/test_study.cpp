@@ -145,6 +145,33 @@ TEST(StudyFile, BadInputNamesTheFileKeyValueAndWhatIsAccepted) {
     EXPECT_NE(m.find("a-z"), std::string::npos) << m;
 }
 
+TEST(StudyFile, ReadsFromTextWithCaseConfigsRelativeToItsBase) {
+    const fs::path base = fs::path(CDEM_SOURCE_DIR) / "configs/studies";
+    const ResolvedStudy s = load_study_text(
+        "[study]\nname = \"t\"\n[[case]]\nname = \"c\"\nconfig = \"../cases/single_fibre.toml\"\n",
+        "text.toml", base);
+    ASSERT_EQ(s.cells.size(), 1u);
+    EXPECT_EQ(s.source, "text.toml");
+    EXPECT_THROW(load_study_text("[study\n", "text.toml", base), StudyError);
+}
+
+// Inputs the fuzzer (tests/fuzz) found; each has its input in tests/fuzz/corpus/config.
+TEST(StudyFile, AnIntegerTimeLimitBeyondTwoToThe53IsRead) {
+    // toml++'s value<double>() is empty for it: it was dereferenced all the same.
+    const ResolvedStudy s = load_study(write_study(
+        "big_limit", "[study]\nname = \"s\"\ntime_limit = 9007199254740993\n" + case_block()));
+    EXPECT_EQ(s.definition.time_limit, 9007199254740992.0);
+}
+
+TEST(StudyFile, ACaseConfigThatNeverEndsIsAnError) {
+    if (!fs::exists("/dev/zero"))
+        GTEST_SKIP() << "no /dev/zero";
+    const std::string m =
+        error_of("[study]\nname = \"s\"\n[[case]]\nname = \"c\"\nconfig = \"/dev/zero\"\n");
+    EXPECT_NE(m.find("/dev/zero: longer than 16 MiB: not a config file"), std::string::npos) << m;
+    EXPECT_NE(error_of("").find("no [study] table"), std::string::npos);
+}
+
 TEST(StudyFolder, HoldsOneStudyAndRefusesAnotherUnlessForced) {
     const fs::path dir = fs::temp_directory_path() / "cdem_test_study_folder";
     fs::remove_all(dir);
