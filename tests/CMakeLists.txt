@@ -99,3 +99,11 @@ add_test(NAME stats_report_quick
                  ${PROJECT_SOURCE_DIR}/configs/studies/quick.toml
                  ${CMAKE_CURRENT_BINARY_DIR}/report_check report)
 set_tests_properties(stats_report_quick PROPERTIES TIMEOUT 1800 LABELS stats)
+
+# Every input of the fuzzing corpus (tests/fuzz/corpus/config: the shipped configs, broken ones,
+# the regressions the fuzzer found) through `cdem config --check`: exit status 0 or 2, never a
+# crash; the fuzzing itself is scripts/fuzz.sh (clang, libFuzzer).
+add_test(NAME fuzz_corpus_check
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/check_corpus.py $<TARGET_FILE:cdem>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/config)
+set_tests_properties(fuzz_corpus_check PROPERTIES TIMEOUT 600 LABELS unit)
