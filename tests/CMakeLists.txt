@@ -94,6 +94,11 @@ foreach(part values outputs errors)
   set_tests_properties(stats_${part} PROPERTIES TIMEOUT 900 LABELS stats
                        RESOURCE_LOCK stats_check_study)
 endforeach()
+add_test(NAME stats_nested
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_stats.py $<TARGET_FILE:cdem>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/data/study_nested.toml
+                 ${CMAKE_CURRENT_BINARY_DIR}/stats_nested_check nested)
+set_tests_properties(stats_nested PROPERTIES TIMEOUT 900 LABELS stats)
 add_test(NAME stats_report_quick
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_stats.py $<TARGET_FILE:cdem>
                  ${PROJECT_SOURCE_DIR}/configs/studies/quick.toml

@@ -14,6 +14,8 @@ PART:
            schema version: exit status 2 and a message naming the file
   report   `cdem report` builds the HTML report and tests/check_report.py accepts it
            (every figure a valid image, every reference an existing file)
+  nested   a nested study (several packings per fibre layout): the variance shares against
+           scipy.stats.f_oneway and the ANOVA estimators computed here
 
 Each tolerance is stated beside its check."""
 import argparse
@@ -330,16 +332,51 @@ def check_report(cdem, toml, work):
     print("report: built and checked")
 
 
+def check_nested(cdem, toml, work):
+    folder = prepared(cdem, toml, work)
+    out = json.loads(run([cdem, "stats", folder, "--json"]).stdout)
+    with h5py.File(os.path.join(folder, "study.h5"), "r") as f:
+        for cell in out["cases"]:
+            t, ran = table(f, cell["case"], cell["variant"])
+            if not cell["variance"]:
+                fail(f"{cell['case']}/{cell['variant']}: a nested study and no variance shares")
+            layout = t["fibre_seed"][()][ran]
+            for name, v in cell["variance"].items():
+                x = t[name][()][ran]
+                keep = np.isfinite(x)
+                groups = [x[keep & (layout == g)] for g in np.unique(layout[keep])]
+                groups = [g for g in groups if g.size]
+                print(f"{name}: {len(groups)} layouts, sizes {[g.size for g in groups]}")
+                if v["layouts"] != len(groups):
+                    fail(f"{name}: {v['layouts']} layouts, the table has {len(groups)}")
+                ref = stats.f_oneway(*groups)
+                close(f"{name} F", v["F"], float(ref.statistic), 1e-10)
+                close(f"{name} p", v["p"], float(ref.pvalue), 1e-9)
+                n = sum(g.size for g in groups)
+                k = len(groups)
+                grand = np.concatenate(groups).mean()
+                msb = sum(g.size * (g.mean() - grand) ** 2 for g in groups) / (k - 1)
+                msw = sum(((g - g.mean()) ** 2).sum() for g in groups) / (n - k)
+                n0 = (n - sum(g.size ** 2 for g in groups) / n) / (k - 1)
+                between = max(0.0, (msb - msw) / n0)
+                close(f"{name} packing variance", v["packing_variance"], msw, 1e-10)
+                close(f"{name} layout variance", v["layout_variance"], between, 1e-10,
+                      1e-12 * msw)
+                close(f"{name} layout share", v["share_layout"], between / (between + msw),
+                      1e-10, 1e-12)
+    print("nested: the variance shares agree with the one-way ANOVA")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("cdem")
     ap.add_argument("study")
     ap.add_argument("work")
-    ap.add_argument("part", choices=["values", "outputs", "errors", "report"])
+    ap.add_argument("part", choices=["values", "outputs", "errors", "report", "nested"])
     a = ap.parse_args()
     os.makedirs(a.work, exist_ok=True)
     {"values": check_values, "outputs": check_outputs, "errors": check_errors,
-     "report": check_report}[a.part](a.cdem, a.study, a.work)
+     "report": check_report, "nested": check_nested}[a.part](a.cdem, a.study, a.work)
 
 
 if __name__ == "__main__":
