@@ -6,10 +6,13 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <sstream>
 #include <system_error>
+#include <thread>
 
 #ifndef CDEM_VERSION
 #define CDEM_VERSION "unknown"
@@ -302,6 +305,23 @@ void sync_file(const std::filesystem::path& path) {
         throw h5::H5Error("cannot sync " + path.string() + ": " + std::strerror(error));
 }
 
+namespace {
+
+// Fault injection for the kill tests (tests/check_study.py, part kills): with
+// CDEM_FAULT_WRITE_PAUSE set to a number of seconds, every atomic write waits that long with its
+// temporary half written (before the flush), so that a test can kill the process in the middle
+// of a write, not only between writes. Unset (always, outside the tests): no pause.
+void fault_pause() {
+    static const double seconds = [] {
+        const char* v = std::getenv("CDEM_FAULT_WRITE_PAUSE");
+        return v ? std::atof(v) : 0.0;
+    }();
+    if (seconds > 0.0)
+        std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+}
+
+} // namespace
+
 void write_atomically(const std::filesystem::path& path, const std::function<void(hid_t)>& body,
                       const std::function<void()>& companion) {
     const std::filesystem::path partial = path.string() + ".partial";
@@ -309,6 +329,7 @@ void write_atomically(const std::filesystem::path& path, const std::function<voi
         {
             const Handle file = h5::create_file(partial.string());
             body(file.id());
+            fault_pause();
             if (H5Fflush(file.id(), H5F_SCOPE_GLOBAL) < 0)
                 throw h5::H5Error("HDF5: cannot flush " + partial.string());
         }

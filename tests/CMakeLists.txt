@@ -61,11 +61,12 @@ add_test(NAME h5py_reads_the_failure_file
 
 # The study runner through the command line (tests/check_study.py): the same results whatever
 # the threads, shards, MPI ranks (OpenMPI, 1 and 3 ranks, oversubscribed on 2 cores) or kills
+# (20, seeded, in the run, write and collect phases); unwritable output (ulimit -f)
 # (seeded, CDEM_TEST_SEED or --seed); failing realisations recorded; a realisation re-run alone;
 # another study's folder refused; the layout of study.h5. Label "study": release preset only
 # (under the sanitizers a realisation of the tiny study takes 10 s, and these parts run dozens;
 # the runner's code runs under them in test_study).
-foreach(part threads shards resume mpi failure rerun refuse layout diskfull)
+foreach(part threads shards resume mpi failure rerun refuse layout diskfull kills)
   add_test(NAME study_${part}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_study.py $<TARGET_FILE:cdem>
                    ${CMAKE_CURRENT_SOURCE_DIR}/data/study_tiny.toml

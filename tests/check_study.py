@@ -1,11 +1,13 @@
 #!/usr/bin/python3
 """Checks of the study runner through the command line (ctest runs each part): results are
 the same, in every record and dataset but timing and host provenance, whatever the thread
-count, shard split, MPI rank count or interruption history; a failing realisation is recorded;
-a realisation re-runs alone bit for bit; another study's folder is refused.
+count, shard split, MPI rank count or interruption history (20 seeded kills while running,
+writing a record and collecting); a damaged record is set aside; output that cannot be written
+stops the study cleanly and it resumes; a failing realisation is recorded; a realisation re-runs
+alone bit for bit; another study's folder is refused.
 
 Usage: tests/check_study.py CDEM STUDY.toml WORK_DIR PART [--seed S] [--kills K]
-PART: threads | shards | resume | mpi | failure | rerun | refuse | layout | diskfull
+PART: threads | shards | resume | mpi | failure | rerun | refuse | layout | diskfull | kills
 
 Two runs are compared dataset by dataset and attribute by attribute (the bytes of each array):
 every record file of the study folder and study.h5, leaving out only /provenance, the
@@ -155,56 +157,19 @@ def part_shards(args):
 
 
 def part_resume(args):
-    # Three times the realisations: a history long enough for the kills.
-    args.study = study_copy(args, "longer.toml", [("realisations = 4", "realisations = 12")])
+    """A record damaged after the fact (truncated) is set aside as .corrupt and re-run, never
+    merged; the resumed study equals the straight one. (Kills and resumes: part kills.)"""
     ref = reference(args)
-    out = os.path.join(args.work, "killed")
-    rng = random.Random(args.seed)
-    print(f"kill-and-resume: seed {args.seed} (--seed to repeat), at least {args.kills} kills")
-    # How long a straight run takes, to spread the kills over it.
-    start = time.monotonic()
-    study(args.cdem, args.study, os.path.join(args.work, "timed"), "--threads", "2")
-    straight = time.monotonic() - start
-    # One interruption history with at least `kills` kills: if a resumed run ends before its
-    # kill, the history is too short and starts over in a fresh folder.
-    kills, attempts = 0, 0
-    while True:
-        attempts += 1
-        if attempts > 60:
-            fail(f"no history of {args.kills} kills in 60 attempts")
-        p = subprocess.Popen([args.cdem, "study", args.study, "-o", out, "--quiet",
-                              "--threads", "2"])
-        if kills < args.kills:
-            delay = rng.uniform(0.08, 0.3) * straight
-            try:
-                p.wait(timeout=delay)
-            except subprocess.TimeoutExpired:
-                p.send_signal(signal.SIGKILL)
-                p.wait()
-                kills += 1
-                done = len([r for r in records_of(out) if r.endswith(".h5")])
-                print(f"  kill {kills} after {delay:.2f} s: {done} records on disk", flush=True)
-                continue
-            if p.returncode != 0:
-                fail(f"a resumed run failed with status {p.returncode}")
-            print(f"  the run ended before the kill at {delay:.2f} s, after {kills} kills: "
-                  "a fresh history", flush=True)
-            shutil.rmtree(out)
-            kills = 0
-            continue
-        if p.wait() != 0:
-            fail("the final resume failed")
-        break
-    compare_studies(ref, out)
-    # A record damaged after the fact (truncated) is set aside and re-run, never merged.
+    out = os.path.join(args.work, "damaged")
+    shutil.copytree(ref, out)
     victim = os.path.join(out, [r for r in records_of(out) if r.endswith("r000001.h5")][0])
     with open(victim, "r+b") as f:
         f.truncate(os.path.getsize(victim) // 2)
-    p = study(args.cdem, args.study, out, "--threads", "2", "--resume")
+    study(args.cdem, args.study, out, "--threads", "2", "--resume")
     if not os.path.exists(victim + ".corrupt"):
         fail("the truncated record was not set aside")
     compare_studies(ref, out)
-    print(f"kill-and-resume: {kills} kills survived, results equal to the straight run")
+    print("resume: the truncated record set aside and re-run, results equal to the straight run")
 
 
 def mpi_env():
@@ -316,6 +281,131 @@ def part_layout(args):
     print(f"study.h5 layout: {len(columns)} columns, ragged curves, events, paths, failed disks")
 
 
+def wait_for(predicate, timeout, what):
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if predicate():
+            return
+        time.sleep(0.01)
+    fail(f"no {what} after {timeout} s")
+
+
+def partials(folder):
+    out = [r for r in records_of(folder) if r.endswith(".partial")]
+    if os.path.exists(os.path.join(folder, "study.h5.partial")):
+        out.append("study.h5.partial")
+    return out
+
+
+def part_kills(args):
+    """Seeded kills (SIGKILL) in the three phases of a study, --kills of them in all (at least
+    20 by default from ctest): while realisations run (at random moments), while a record is
+    being written, and while `cdem collect` writes study.h5 (CDEM_FAULT_WRITE_PAUSE holds each
+    atomic write half done, so the kill lands inside it). After each: no record is lost (every
+    record on disk before the kill is still there and valid), study.h5 is the old one or none;
+    at the end the results equal the uninterrupted run's."""
+    args.study = study_copy(args, "longer.toml", [("realisations = 4", "realisations = 12")])
+    ref = reference(args)
+    out = os.path.join(args.work, "killed")
+    rng = random.Random(args.seed)
+    total = max(args.kills, 20)
+    in_write = max(4, total // 5)
+    in_collect = max(4, total // 5)
+    in_run = total - in_write - in_collect
+    print(f"kills: seed {args.seed} (--seed to repeat): {in_run} while running, {in_write} "
+          f"while writing a record, {in_collect} while collecting", flush=True)
+    start = time.monotonic()
+    study(args.cdem, args.study, os.path.join(args.work, "timed"), "--threads", "2")
+    straight = time.monotonic() - start
+    cmd = [args.cdem, "study", args.study, "-o", out, "--quiet", "--threads", "2"]
+    paused = dict(os.environ, CDEM_FAULT_WRITE_PAUSE="0.5")
+
+    def valid_records():
+        return [r for r in records_of(out) if r.endswith(".h5")]
+
+    def check_nothing_lost(before, label):
+        after = valid_records()
+        lost = sorted(set(before) - set(after))
+        if lost:
+            fail(f"{label}: records lost: {lost}")
+
+    kills = {"run": 0, "write": 0, "collect": 0}
+    attempts = 0
+    # 1. at random moments while realisations run; a run that ends first is let be (the next
+    #    phase starts from a finished or unfinished folder alike)
+    while kills["run"] < in_run:
+        attempts += 1
+        if attempts > 10 * total:
+            fail("too many runs ended before their kill")
+        if os.path.exists(os.path.join(out, "study.h5")):
+            shutil.rmtree(out)  # finished: start over, the run phase needs work to kill
+        before = valid_records() if os.path.exists(out) else []
+        p = subprocess.Popen(cmd)
+        try:
+            p.wait(timeout=rng.uniform(0.05, 0.5) * straight)
+            if p.returncode != 0:
+                fail(f"a resumed run failed with status {p.returncode}")
+            continue
+        except subprocess.TimeoutExpired:
+            p.send_signal(signal.SIGKILL)
+            p.wait()
+        kills["run"] += 1
+        check_nothing_lost(before, f"run-phase kill {kills['run']}")
+        print(f"  run kill {kills['run']}: {len(valid_records())} records", flush=True)
+    # 2. inside a record's write: killed while its temporary is half written
+    while kills["write"] < in_write:
+        if os.path.exists(os.path.join(out, "study.h5")):
+            shutil.rmtree(out)
+        before = valid_records() if os.path.exists(out) else []
+        p = subprocess.Popen(cmd, env=paused)
+        # inside the k-th write of this run (k seeded), so the kills hit different records
+        target, seen = rng.randint(1, 4), set()
+
+        def writing():
+            seen.update(r for r in partials(out) if r.endswith(".h5.partial"))
+            return len(seen) >= target or p.poll() is not None
+
+        wait_for(writing, 120, "record being written")
+        if p.poll() is not None:
+            continue
+        time.sleep(rng.uniform(0.0, 0.4))
+        p.send_signal(signal.SIGKILL)
+        p.wait()
+        kills["write"] += 1
+        check_nothing_lost(before, f"write-phase kill {kills['write']}")
+        print(f"  write kill {kills['write']}: {partials(out)} left half written, "
+              f"{len(valid_records())} records", flush=True)
+    # every realisation recorded, then kills inside collect's write of study.h5
+    p = subprocess.run([args.cdem, "study", args.study, "-o", out, "--quiet", "--threads", "2"])
+    if p.returncode != 0:
+        fail(f"the resume after the write kills failed with status {p.returncode}")
+    study_h5 = os.path.join(out, "study.h5")
+    while kills["collect"] < in_collect:
+        if kills["collect"] % 2 == 1:
+            os.remove(study_h5)  # a first collect as well as a repeated one
+        existed = os.path.exists(study_h5)
+        whole = open(study_h5, "rb").read() if existed else b""  # (provenance has its time)
+        p = subprocess.Popen([args.cdem, "collect", out], env=paused,
+                             stdout=subprocess.DEVNULL)
+        wait_for(lambda: os.path.exists(study_h5 + ".partial") or p.poll() is not None, 60,
+                 "study.h5 being written")
+        if p.poll() is not None:
+            fail("collect ended before its kill (the pause did not hold it)")
+        time.sleep(rng.uniform(0.0, 0.4))
+        p.send_signal(signal.SIGKILL)
+        p.wait()
+        kills["collect"] += 1
+        if existed and open(study_h5, "rb").read() != whole:
+            fail("a killed collect changed study.h5")
+        if not existed and os.path.exists(study_h5):
+            fail("a killed collect left a study.h5")
+        print(f"  collect kill {kills['collect']}: study.h5 "
+              f"{'unchanged' if existed else 'still absent'}", flush=True)
+        run([args.cdem, "collect", out])
+    compare_studies(ref, out)
+    print(f"kills: {sum(kills.values())} survived ({kills}), results equal to the straight run")
+
+
 def part_diskfull(args):
     """Output that cannot be written (a file-size limit, as a full disk): the study stops with a
     clear error naming the file, exit status 1; no temporary is left, every record present is
@@ -370,9 +460,9 @@ def main():
     ap.add_argument("study")
     ap.add_argument("work")
     ap.add_argument("part", choices=["threads", "shards", "resume", "mpi", "failure", "rerun",
-                                     "refuse", "layout", "diskfull"])
+                                     "refuse", "layout", "diskfull", "kills"])
     ap.add_argument("--seed", type=int, default=int(os.environ.get("CDEM_TEST_SEED", "20261216")))
-    ap.add_argument("--kills", type=int, default=6)
+    ap.add_argument("--kills", type=int, default=20)
     args = ap.parse_args()
     args.work = os.path.join(args.work, args.part)
     shutil.rmtree(args.work, ignore_errors=True)
