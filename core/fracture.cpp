@@ -241,8 +241,11 @@ FractureResult run_to_failure(const RunSettings& s, Specimen specimen, const Pro
     for (const Circle& h : specimen.holes)
         hole_area += std::numbers::pi * h.radius * h.radius;
     const bool tool_case = kind != LoadCase::tension;
-    Model m = tool_case ? build_tool_model(s, std::move(specimen))
-                        : build_tension_model(s, std::move(specimen));
+    Model m;
+    if (tool_case)
+        m = build_tool_model(s, std::move(specimen));
+    else
+        m = build_tension_model(s, std::move(specimen));
     Particles& p = m.particles;
     const Bounds box = specimen_bounds(p);
     out.width = box.xmax - box.xmin;

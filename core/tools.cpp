@@ -24,7 +24,7 @@ RigidTool make_disk_tool(std::string name, double cx, double cy, double r, ToolM
     t.x0 = t.x = cx;
     t.y0 = t.y = cy;
     t.radius = r;
-    t.motion = motion;
+    t.motion = std::move(motion);
     return t;
 }
 
@@ -38,7 +38,7 @@ RigidTool make_half_plane(std::string name, double px, double py, double nx, dou
     const double norm = std::hypot(nx, ny);
     t.normal_x = nx / norm;
     t.normal_y = ny / norm;
-    t.motion = motion;
+    t.motion = std::move(motion);
     return t;
 }
 

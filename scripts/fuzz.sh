@@ -13,7 +13,7 @@ seconds=${1:-60}
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 
-scripts/setup-debian.sh
+scripts/setup-debian.sh --fuzz
 cmake --preset fuzz >/dev/null
 cmake --build --preset fuzz -j1
 

@@ -15,12 +15,16 @@ packages=(
   # tests and benchmarks
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   # formatting and static checks
-  clang-format
-  # fuzzing (scripts/fuzz.sh): clang 14 and its libFuzzer and sanitizer runtimes
-  clang libclang-rt-14-dev
+  clang-format cppcheck
   # report figures and test fixtures (Debian's python3, not another interpreter on PATH)
   python3 python3-numpy python3-h5py python3-scipy python3-matplotlib python3-mpmath
 )
+
+# fuzzing (scripts/fuzz.sh, which asks for them with --fuzz): clang 14 and its libFuzzer and
+# sanitizer runtimes; not needed by the build, the tests or CI
+if [ "${1:-}" = --fuzz ]; then
+  packages+=(clang libclang-rt-14-dev)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

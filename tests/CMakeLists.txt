@@ -113,3 +113,8 @@ add_test(NAME fuzz_corpus_check
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/check_corpus.py $<TARGET_FILE:cdem>
                  ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/config)
 set_tests_properties(fuzz_corpus_check PROPERTIES TIMEOUT 600 LABELS unit)
+
+# Static analysis (scripts/static-check.sh: cppcheck, warning + performance + portability, zero
+# findings). Label "lint", release preset only: the sources, not a build, are what it checks.
+add_test(NAME static_check COMMAND ${PROJECT_SOURCE_DIR}/scripts/static-check.sh)
+set_tests_properties(static_check PROPERTIES TIMEOUT 1200 LABELS lint)
