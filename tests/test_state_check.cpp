@@ -15,8 +15,8 @@ namespace {
 cdem::RunSettings small_single_fibre() {
     auto s =
         cdem::config::load_file(std::string(CDEM_SOURCE_DIR) + "/configs/cases/single_fibre.toml");
-    s.packing.disks = 400;
-    s.fibres.radius = 8.0;
+    s.packing.disks = 250;
+    s.fibres.radius = 5.5;
     s.interface.strength = 150e6; // debonding as well as matrix failure: broken bonds of both
     return s;
 }
@@ -58,54 +58,58 @@ TEST(StateCheck, ChecksChangeNoResult) {
     EXPECT_TRUE(found.empty()) << found.front();
 }
 
-TEST(StateCheck, CatchesNonFiniteValuesAndBadProperties) {
-    cdem::Model m = checked_run().final_state;
-    m.particles.x[5] = std::numeric_limits<double>::quiet_NaN();
-    m.particles.mass[7] = -1.0;
-    const auto found = cdem::check_state(m);
-    EXPECT_TRUE(mentions(found, "disk 5: x = nan")) << found.front();
-    EXPECT_TRUE(mentions(found, "disk 7: radius"));
-}
-
-TEST(StateCheck, CatchesBadBondsAndSizes) {
-    cdem::Model m = checked_run().final_state;
-    const auto n = static_cast<std::int32_t>(m.particles.size());
-    m.bonds.j[3] = n + 4;
-    m.bonds.damage[4] = 2.0;
-    m.bonds.length0[6] = 0.0;
-    const auto found = cdem::check_state(m);
-    EXPECT_TRUE(mentions(found, "bond 3: endpoints")) << found.front();
-    EXPECT_TRUE(mentions(found, "bond 4: damage 2"));
-    EXPECT_TRUE(mentions(found, "bond 6: L0 0"));
-    cdem::Model short_store = checked_run().final_state;
-    short_store.particles.vx.pop_back();
-    EXPECT_TRUE(mentions(cdem::check_state(short_store), "particle array vx"));
-}
-
-// RDEF breaks every bond of a failed disk (MODEL.md §7): an intact one is a violation.
-TEST(StateCheck, CatchesAnIntactBondOfAFailedDisk) {
+// Each kind of corruption of a consistent state is caught and named (one test, so the failure
+// run behind it runs once: a few seconds under the sanitizers).
+TEST(StateCheck, CatchesEachKindOfCorruption) {
     const cdem::FractureResult& r = checked_run();
-    cdem::Model m = r.final_state;
-    std::size_t k = 0;
-    while (k < m.bonds.size() && !r.failed[static_cast<std::size_t>(m.bonds.i[k])])
-        ++k;
-    ASSERT_LT(k, m.bonds.size());
-    m.bonds.state[k] = cdem::BondState::intact;
-    const auto found = cdem::check_state(m, r.failed);
-    EXPECT_TRUE(mentions(found, "bond " + std::to_string(k) + " between disks")) << found.front();
-}
-
-TEST(StateCheck, RequireThrowsAStateErrorNamingTheStep) {
-    cdem::Model m = checked_run().final_state;
-    m.particles.vy[2] = std::numeric_limits<double>::infinity();
-    try {
-        cdem::require_consistent_state(m);
-        FAIL() << "no StateError";
-    } catch (const cdem::StateError& e) {
-        const std::string what = e.what();
-        EXPECT_NE(what.find("state check failed at step " + std::to_string(m.step)),
-                  std::string::npos)
-            << what;
-        EXPECT_NE(what.find("disk 2: vy = inf"), std::string::npos) << what;
+    {
+        cdem::Model m = r.final_state;
+        m.particles.x[5] = std::numeric_limits<double>::quiet_NaN();
+        m.particles.mass[7] = -1.0;
+        const auto found = cdem::check_state(m);
+        EXPECT_TRUE(mentions(found, "disk 5: x = nan")) << found.front();
+        EXPECT_TRUE(mentions(found, "disk 7: radius"));
+    }
+    {
+        cdem::Model m = r.final_state;
+        const auto n = static_cast<std::int32_t>(m.particles.size());
+        m.bonds.j[3] = n + 4;
+        m.bonds.damage[4] = 2.0;
+        m.bonds.length0[6] = 0.0;
+        const auto found = cdem::check_state(m);
+        EXPECT_TRUE(mentions(found, "bond 3: endpoints")) << found.front();
+        EXPECT_TRUE(mentions(found, "bond 4: damage 2"));
+        EXPECT_TRUE(mentions(found, "bond 6: L0 0"));
+    }
+    {
+        cdem::Model m = r.final_state;
+        m.particles.vx.pop_back();
+        EXPECT_TRUE(mentions(cdem::check_state(m), "particle array vx"));
+    }
+    {
+        // RDEF breaks every bond of a failed disk (MODEL.md §7): an intact one is a violation
+        cdem::Model m = r.final_state;
+        std::size_t k = 0;
+        while (k < m.bonds.size() && !r.failed[static_cast<std::size_t>(m.bonds.i[k])])
+            ++k;
+        ASSERT_LT(k, m.bonds.size());
+        m.bonds.state[k] = cdem::BondState::intact;
+        const auto found = cdem::check_state(m, r.failed);
+        EXPECT_TRUE(mentions(found, "bond " + std::to_string(k) + " between disks"))
+            << found.front();
+    }
+    {
+        cdem::Model m = r.final_state;
+        m.particles.vy[2] = std::numeric_limits<double>::infinity();
+        try {
+            cdem::require_consistent_state(m);
+            FAIL() << "no StateError";
+        } catch (const cdem::StateError& e) {
+            const std::string what = e.what();
+            EXPECT_NE(what.find("state check failed at step " + std::to_string(m.step)),
+                      std::string::npos)
+                << what;
+            EXPECT_NE(what.find("disk 2: vy = inf"), std::string::npos) << what;
+        }
     }
 }
