@@ -5,6 +5,7 @@
 #include "config/load.hpp"
 #include "config/material_file.hpp"
 #include "core/calibration.hpp"
+#include "core/feasibility.hpp"
 #include "core/fracture.hpp"
 #include "core/tools.hpp"
 #include "core/uniaxial_tension.hpp"
@@ -27,6 +28,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -35,6 +37,7 @@
 #include <iostream>
 #include <optional>
 #include <sstream>
+#include <thread>
 #include <tuple>
 
 namespace {
@@ -59,6 +62,27 @@ cdem::RunSettings load_settings(const std::string& path,
     } catch (const cdem::config::ConfigError& e) {
         throw BadInput(e.what());
     }
+}
+
+// A run larger than the machine is refused before it starts (core/feasibility.hpp), rather than
+// dying of an allocation failure hours in. `at_once` runs share the memory.
+void check_memory(const cdem::RunSettings& s, const std::string& what, int at_once = 1) {
+    const double need = cdem::memory_estimate_bytes(s) * at_once;
+    const double have = cdem::machine_memory_bytes();
+    if (need <= have)
+        return;
+    const double gib = 1024.0 * 1024.0 * 1024.0;
+    char text[512];
+    std::snprintf(
+        text, sizeof text,
+        "%s: %lld disks need about %.1f GiB (%.0f MiB + %.0f kiB per disk%s), more "
+        "than the %.1f GiB this machine has; lower packing.disks (or the lattice's "
+        "specimen.columns and specimen.rows)%s",
+        what.c_str(), static_cast<long long>(cdem::expected_disks(s)), need / gib,
+        cdem::memory_base_bytes / (1 << 20), cdem::memory_bytes_per_disk / 1024.0,
+        at_once > 1 ? (", times " + std::to_string(at_once) + " realisations at once").c_str() : "",
+        have / gib, at_once > 1 ? " or --threads" : "");
+    throw BadInput(text);
 }
 
 void check_output_folder(const std::string& output) {
@@ -228,6 +252,7 @@ int run_command(const std::string& config_path, const std::string& output,
                 const std::string& png, bool check_state) {
     cdem::RunSettings settings = load_settings(config_path, overrides);
     settings.solver.check_state = settings.solver.check_state || check_state;
+    check_memory(settings, config_path);
     check_output_folder(output);
     if (!png.empty())
         check_output_folder(png);
@@ -307,6 +332,7 @@ int pack_command(const std::string& config_path, const std::string& output,
         overrides.push_back("packing.seed=" + std::to_string(*seed));
     overrides.push_back("specimen.kind=packing");
     const cdem::RunSettings settings = load_settings(config_path, overrides);
+    check_memory(settings, config_path);
     check_output_folder(output);
     if (!json)
         std::fprintf(stderr, "pack: %lld disks, growth rate %g, seed %lld ...\n",
@@ -572,6 +598,16 @@ int study_command(const std::string& file, const std::string& dir, int threads, 
         throw BadInput(e.what());
     }
     study.check_state = check_state;
+    {
+        const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+        const int at_once = static_cast<int>(std::min<std::int64_t>(
+            threads > 0 ? threads : cores,
+            static_cast<std::int64_t>(study.cells.size()) * study.definition.realisations));
+        for (const st::Cell& cell : study.cells)
+            check_memory(st::realisation_settings(cell, {}),
+                         file + ": case '" + cell.case_name + "', variant '" + cell.variant + "'",
+                         at_once);
+    }
     const bool mpi = st::launched_by_mpi() && st::mpi_available();
     cdem::app::ProgressBar bar("study " + study.definition.name, quiet || json);
     bar.every_item();

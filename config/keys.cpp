@@ -214,8 +214,11 @@ std::vector<Key> declare_keys(RunSettings& s) {
                "square or hexagonal arrays, or the dense/dilute presets (random, their own V_f "
                "and gaps)",
                {"none", "single", "random", "square", "hexagonal", "dense", "dilute"}),
-        number("fibres.radius", &s.fibres.radius, 10.0, "mean disk radii", "fibre radius r_f",
-               between(1.0, 1e6)),
+        number("fibres.radius", &s.fibres.radius, 10.0, "mean disk radii",
+               "fibre radius r_f; at least two mean disk diameters, since a smaller fibre holds "
+               "too few disks (about 13 at 4 radii) to be a phase with its own stiffness and an "
+               "interface around it",
+               between(4.0, 1e6)),
         number("fibres.volume_fraction", &s.fibres.volume_fraction, 0.15, "1",
                "target fibre area fraction V_f (random, square, hexagonal)", between(0.0, 0.9)),
         number("fibres.min_gap", &s.fibres.min_gap, 0.2, "fibre radii",

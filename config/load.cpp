@@ -2,6 +2,8 @@
 
 #include "keys.hpp"
 
+#include "core/feasibility.hpp"
+
 #define TOML_EXCEPTIONS 1
 #include <toml++/toml.h>
 
@@ -278,6 +280,18 @@ RunSettings load_text(std::string_view text, std::string_view source,
         apply_override(o, keys);
     for (auto& [field, file] : resolved_files)
         *field = file;
+    // The keys are each in range; what they ask together may still be impossible
+    // (core/feasibility.hpp): refused here, before any work.
+    const auto findings = infeasible_requests(s);
+    if (!findings.empty()) {
+        std::string message;
+        for (const std::string& finding : findings) {
+            if (!message.empty())
+                message += '\n';
+            message.append(source).append(": impossible request: ").append(finding);
+        }
+        throw ConfigError(message);
+    }
     return s;
 }
 

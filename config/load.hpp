@@ -25,7 +25,9 @@ class ConfigError : public std::runtime_error {
 inline constexpr std::size_t max_file_bytes = 16 << 20;
 std::string read_text(const std::filesystem::path& file, const std::string& what);
 
-// Defaults, then the file's keys, then the overrides in order.
+// Defaults, then the file's keys, then the overrides in order; then the requests the keys make
+// together are checked (core/feasibility.hpp: a packing denser than disks jam, a hole or fibres
+// the specimen cannot hold, a fibre layout no placement reaches), each a ConfigError.
 RunSettings load_file(const std::filesystem::path& file,
                       const std::vector<std::string>& overrides = {});
 // The same from text; `source` names it in messages, `base` is the folder relative material

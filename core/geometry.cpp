@@ -187,29 +187,31 @@ void require_countable(const FibreLayoutSettings& s, const Box& box) {
                           num(s.volume_fraction) + "; check the units of the radius and the box");
 }
 
-// Random sequential addition (MODEL.md §8): candidate centres uniform in the centre region, kept
-// when min_gap holds to every placed circle (GapGrid). Whole circles only, so the realised V_f is
-// the target to within half a circle's area (the count is rounded).
-std::vector<Circle> random_layout(const FibreLayoutSettings& s, const Box& box,
-                                  boost::random::mt19937_64& engine) {
-    require_fit(s, box);
+// The number of circles random sequential addition places: round(V_f · area / (π r²)).
+std::int64_t random_target(const FibreLayoutSettings& s, const Box& box) {
+    return std::llround(s.volume_fraction * box.width() * box.height() /
+                        (pi * s.radius * s.radius));
+}
+
+// What random sequential addition cannot do whatever its attempts, known before the first
+// draw. Effective disks of radius ρ = r + min_gap/2 do not overlap and lie in the centre region
+// grown by ρ (the hull): Fejes Tóth bounds how many such disks the hull holds at all, and RSA
+// saturates at the area fraction rsa_jamming_fraction of the hull (slowly, ∝ t^(-1/2)), so a
+// target above it is never reached.
+void require_random_reachable(const FibreLayoutSettings& s, const Box& box) {
     const double r = s.radius, area = box.width() * box.height();
     const double circle_area = pi * r * r;
-    require_countable(s, box);
-    const auto target = std::llround(s.volume_fraction * area / circle_area);
+    const auto target = random_target(s, box);
     if (target == 0)
         throw LayoutError(describe(s, box) + ": target V_f = " + num(s.volume_fraction) +
                           " is less than half a fibre (" + num(circle_area / area) +
                           " per fibre) in this box; raise volume_fraction or the box, or use "
                           "arrangement \"none\"");
     const auto region = centre_region(s, box);
-    // Effective disks of radius ρ = r + min_gap/2 do not overlap and lie in the centre region
-    // grown by ρ; Fejes Tóth bounds how many such disks that rectangle can hold at all.
     const double rho = r + 0.5 * s.min_gap;
     const double hull =
         (region.xhi - region.xlo + 2.0 * rho) * (region.yhi - region.ylo + 2.0 * rho);
     const double most = std::floor(hull / (hexagonal_area_per_disk * rho * rho));
-    const double target_effective = s.volume_fraction * (rho / r) * (rho / r);
     if (static_cast<double>(target) > most)
         throw LayoutError(
             describe(s, box) + ": target V_f = " + num(s.volume_fraction) + " needs " +
@@ -218,6 +220,52 @@ std::vector<Circle> random_layout(const FibreLayoutSettings& s, const Box& box,
             " holds more than " + num(most) +
             " in this box (hexagonal close packing, V_f <= " + num(most * circle_area / area) +
             "); lower volume_fraction or min_gap, or enlarge the box");
+    const double effective = static_cast<double>(target) * pi * rho * rho / hull;
+    if (effective > rsa_jamming_fraction)
+        throw LayoutError(
+            describe(s, box) + ": target V_f = " + num(s.volume_fraction) + " needs " +
+            std::to_string(target) + " fibres of effective radius r + min_gap/2 = " + num(rho) +
+            ", an area fraction of " + num(effective) +
+            " of the region they can occupy; random sequential addition saturates at " +
+            num(rsa_jamming_fraction) +
+            " whatever max_attempts. Lower volume_fraction or min_gap, or use arrangement "
+            "\"hexagonal\" or \"square\" with jitter");
+}
+
+// Square and hexagonal arrays: the nearest neighbours of a fibre are at the pitch, so the pitch
+// the target V_f gives must leave min_gap.
+double array_pitch(const FibreLayoutSettings& s) {
+    return s.arrangement == "hexagonal"
+               ? s.radius * std::sqrt(2.0 * pi / (std::numbers::sqrt3 * s.volume_fraction))
+               : s.radius * std::sqrt(pi / s.volume_fraction);
+}
+void require_array_pitch(const FibreLayoutSettings& s, const Box& box) {
+    const double r = s.radius, pitch = array_pitch(s);
+    if (pitch - 2.0 * r < s.min_gap) {
+        const double d = 2.0 * r + s.min_gap;
+        const double vmax = s.arrangement == "hexagonal"
+                                ? 2.0 * pi * r * r / (std::numbers::sqrt3 * d * d)
+                                : pi * r * r / (d * d);
+        throw LayoutError(describe(s, box) + ": target V_f = " + num(s.volume_fraction) +
+                          " gives a pitch of " + num(pitch) + ", a gap of " + num(pitch - 2.0 * r) +
+                          " < min_gap = " + num(s.min_gap) + "; a " + s.arrangement +
+                          " array with this gap holds at most V_f = " + num(vmax) +
+                          ": lower volume_fraction or min_gap");
+    }
+}
+
+// Random sequential addition (MODEL.md §8): candidate centres uniform in the centre region, kept
+// when min_gap holds to every placed circle (GapGrid). Whole circles only, so the realised V_f is
+// the target to within half a circle's area (the count is rounded). check_layout_feasible has
+// ruled out the impossible targets.
+std::vector<Circle> random_layout(const FibreLayoutSettings& s, const Box& box,
+                                  boost::random::mt19937_64& engine) {
+    const double r = s.radius, area = box.width() * box.height();
+    const double circle_area = pi * r * r;
+    const auto target = random_target(s, box);
+    const auto region = centre_region(s, box);
+    const double target_effective =
+        s.volume_fraction * (1.0 + 0.5 * s.min_gap / r) * (1.0 + 0.5 * s.min_gap / r);
 
     std::vector<Circle> circles;
     GapGrid grid(circles, region.xlo, region.ylo, region.xhi, region.yhi, 2.0 * r + s.min_gap,
@@ -277,24 +325,9 @@ std::int64_t count_along(double lo, double hi, double pitch, double cells, doubl
 // fibres per row on average, so K = round(2 W / a) follows the target V_f.
 std::vector<Circle> regular_layout(const FibreLayoutSettings& s, const Box& box,
                                    boost::random::mt19937_64& engine) {
-    require_fit(s, box);
-    require_countable(s, box);
     const bool hexagonal = s.arrangement == "hexagonal";
     const double r = s.radius;
-    const double pitch = hexagonal
-                             ? r * std::sqrt(2.0 * pi / (std::numbers::sqrt3 * s.volume_fraction))
-                             : r * std::sqrt(pi / s.volume_fraction);
-    // In both arrays the nearest neighbours of a fibre are at the pitch.
-    if (pitch - 2.0 * r < s.min_gap) {
-        const double d = 2.0 * r + s.min_gap;
-        const double vmax =
-            hexagonal ? 2.0 * pi * r * r / (std::numbers::sqrt3 * d * d) : pi * r * r / (d * d);
-        throw LayoutError(describe(s, box) + ": target V_f = " + num(s.volume_fraction) +
-                          " gives a pitch of " + num(pitch) + ", a gap of " + num(pitch - 2.0 * r) +
-                          " < min_gap = " + num(s.min_gap) + "; a " + s.arrangement +
-                          " array with this gap holds at most V_f = " + num(vmax) +
-                          ": lower volume_fraction or min_gap");
-    }
+    const double pitch = array_pitch(s);
     const double row_pitch = hexagonal ? pitch * std::numbers::sqrt3 / 2.0 : pitch;
     const double column_pitch = hexagonal ? pitch / 2.0 : pitch;
     const double cx = 0.5 * (box.xmin + box.xmax), cy = 0.5 * (box.ymin + box.ymax);
@@ -462,6 +495,14 @@ FibreLayoutSettings fibre_preset(std::string_view name, double fibre_radius) {
                                 "'; accepted: " + names);
 }
 
+FibreLayoutSettings fibre_layout_settings(const FibreSettings& f, double mean_radius) {
+    const double r_f = f.radius * mean_radius;
+    if (f.arrangement == "dense" || f.arrangement == "dilute")
+        return fibre_preset(f.arrangement, r_f);
+    return {f.arrangement,  r_f,           f.volume_fraction, f.min_gap * r_f, f.edge_gap * r_f,
+            f.jitter * r_f, f.max_attempts};
+}
+
 double circle_gap(const Circle& a, const Circle& b) {
     const double dx = b.x - a.x, dy = b.y - a.y;
     return std::sqrt(dx * dx + dy * dy) - a.radius - b.radius;
@@ -502,13 +543,26 @@ FibreLayout measure_layout(std::vector<Circle> fibres, const Box& box) {
     return out;
 }
 
+void check_layout_feasible(const FibreLayoutSettings& s, const Box& box) {
+    validate(s, box);
+    if (s.arrangement == "none")
+        return;
+    require_fit(s, box);
+    if (s.arrangement == "single")
+        return;
+    require_countable(s, box);
+    if (s.arrangement == "random")
+        require_random_reachable(s, box);
+    else
+        require_array_pitch(s, box);
+}
+
 FibreLayout generate_fibre_layout(const FibreLayoutSettings& s, const Box& box,
                                   std::uint64_t seed) {
-    validate(s, box);
+    check_layout_feasible(s, box);
     boost::random::mt19937_64 engine(seeds::derive(seed, seeds::fibre_layout));
     std::vector<Circle> circles;
     if (s.arrangement == "single") {
-        require_fit(s, box);
         circles.push_back({0.5 * (box.xmin + box.xmax), 0.5 * (box.ymin + box.ymax), s.radius});
     } else if (s.arrangement == "random") {
         circles = random_layout(s, box, engine);

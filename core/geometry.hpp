@@ -7,6 +7,7 @@
 #pragma once
 
 #include "particles.hpp"
+#include "settings.hpp"
 
 #include <array>
 #include <cstdint>
@@ -50,6 +51,10 @@ inline constexpr std::array<std::string_view, 2> fibre_preset_names = {"dense", 
 // std::invalid_argument for another name (the message lists the accepted ones) or r_f ≤ 0.
 FibreLayoutSettings fibre_preset(std::string_view name, double fibre_radius);
 
+// The [fibres] keys in metres (they are in mean disk radii and fibre radii): the presets "dense"
+// and "dilute" expanded, any other arrangement as given.
+FibreLayoutSettings fibre_layout_settings(const FibreSettings& f, double mean_radius);
+
 // The requested layout cannot be built (geometrically impossible, or random sequential addition
 // ran out of attempts). The message names the numbers and what to change.
 class LayoutError : public std::runtime_error {
@@ -71,8 +76,7 @@ struct FibreLayout {
 // - random: random sequential addition (RSA) of whole circles, uniformly in the region where
 //   edge_gap holds, each kept when it is at least min_gap from all placed ones, until
 //   round(V_f · area / (π r²)) circles are placed; throws LayoutError after max_attempts
-//   candidates, and up front when the count cannot fit at all (Fejes Tóth's bound for disks of
-//   the effective radius r + min_gap/2) or a circle does not fit the box.
+//   candidates, and up front (check_layout_feasible) when the count cannot be reached at all.
 // - square / hexagonal: a regular array whose unit cell holds V_f (square pitch a = r √(π/V_f);
 //   hexagonal pitch a = r √(2π/(√3 V_f)), rows a √3/2 apart, alternate rows shifted by a/2),
 //   as many cells per side as round(side / cell), centred in the box (rows or columns dropped if
@@ -82,6 +86,14 @@ struct FibreLayout {
 // Throws std::invalid_argument for malformed settings (unknown arrangement, r ≤ 0, V_f outside
 // (0, 1), negative gaps or jitter, max_attempts < 1, empty box).
 FibreLayout generate_fibre_layout(const FibreLayoutSettings& s, const Box& box, std::uint64_t seed);
+
+// Everything generate_fibre_layout refuses before its first draw, without placing anything: the
+// malformed settings (std::invalid_argument), a circle that does not fit, a random target below
+// half a fibre, above Fejes Tóth's bound or above the saturation of random sequential addition
+// (area fraction 0.547 of the effective disks r + min_gap/2 in the region they can occupy), an
+// array pitch that breaks min_gap (LayoutError). What remains possible may still fail on a seed
+// (random sequential addition out of attempts, a jitter that cannot be drawn).
+void check_layout_feasible(const FibreLayoutSettings& s, const Box& box);
 
 // Gap between two circles, |c_b − c_a| − r_a − r_b, and between a circle and the box edge: the
 // definitions generate_fibre_layout enforces and reports.

@@ -191,18 +191,8 @@ Specimen build_specimen(const RunSettings& s) {
         out.particles = remove_disks_in_holes(out.particles, out.holes);
     }
     if (s.fibres.arrangement != "none") {
-        const double r_f = s.fibres.radius * r_mean;
-        FibreLayoutSettings layout;
-        if (s.fibres.arrangement == "dense" || s.fibres.arrangement == "dilute") {
-            layout = fibre_preset(s.fibres.arrangement, r_f);
-        } else {
-            layout = {s.fibres.arrangement,     r_f,
-                      s.fibres.volume_fraction, s.fibres.min_gap * r_f,
-                      s.fibres.edge_gap * r_f,  s.fibres.jitter * r_f,
-                      s.fibres.max_attempts};
-        }
-        out.fibres =
-            generate_fibre_layout(layout, out.box, static_cast<std::uint64_t>(s.fibres.seed));
+        out.fibres = generate_fibre_layout(fibre_layout_settings(s.fibres, r_mean), out.box,
+                                           static_cast<std::uint64_t>(s.fibres.seed));
         assign_fibre_phase(out.particles, out.fibres.fibres);
     } else {
         out.fibres = measure_layout({}, out.box);

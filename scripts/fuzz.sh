@@ -15,7 +15,7 @@ cd "$root"
 
 scripts/setup-debian.sh --fuzz
 cmake --preset fuzz >/dev/null
-cmake --build --preset fuzz -j1
+cmake --build --preset fuzz -j "$(nproc)"
 
 out=build/fuzz/run
 mkdir -p "$out"

@@ -63,9 +63,8 @@ add_test(NAME h5py_reads_the_failure_file
 # the threads, shards, MPI ranks (OpenMPI, 1 and 3 ranks, oversubscribed on 2 cores) or kills
 # (20, seeded, in the run, write and collect phases); unwritable output (ulimit -f)
 # (seeded, CDEM_TEST_SEED or --seed); failing realisations recorded; a realisation re-run alone;
-# another study's folder refused; the layout of study.h5. Label "study": release preset only
-# (under the sanitizers a realisation of the tiny study takes 10 s, and these parts run dozens;
-# the runner's code runs under them in test_study).
+# another study's folder refused; the layout of study.h5. Label "study"; both presets (under the
+# sanitizers, at -O1, the parts take about 6 minutes of one core, the kills 3 of them).
 foreach(part threads shards resume mpi failure rerun refuse layout diskfull kills)
   add_test(NAME study_${part}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_study.py $<TARGET_FILE:cdem>
@@ -78,15 +77,15 @@ target_link_libraries(test_study PRIVATE cdem_study)
 cdem_test(test_stats)
 target_link_libraries(test_stats PRIVATE cdem_stats)
 cdem_test(test_state_check)
+cdem_test(test_feasibility)
 cdem_test(test_analysis)
 target_link_libraries(test_analysis PRIVATE cdem_study)
 # `cdem stats` and `cdem report` through the command line (tests/check_stats.py): the numbers
 # against SciPy/NumPy on a small study of two variants (tests/data/study_stats.toml, 15 s), its
 # outputs (JSON, CSV, /stats), bad files refused; and the report of the quick study
 # (configs/studies/quick.toml, the main job's, 2 to 6 minutes on 2 cores) built and checked by
-# tests/check_report.py. The parts share their study (a resource lock); label "stats", release
-# preset only (a study under the sanitizers takes too long; the analysis code runs under them
-# in test_analysis).
+# tests/check_report.py. The parts share their study (a resource lock); label "stats"; both
+# presets (the quick study's report takes about 6 minutes under the sanitizers).
 foreach(part values outputs errors)
   add_test(NAME stats_${part}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_stats.py $<TARGET_FILE:cdem>
@@ -105,6 +104,11 @@ add_test(NAME stats_report_quick
                  ${PROJECT_SOURCE_DIR}/configs/studies/quick.toml
                  ${CMAKE_CURRENT_BINARY_DIR}/report_check report)
 set_tests_properties(stats_report_quick PROPERTIES TIMEOUT 1800 LABELS stats)
+# The longest tests start first (ctest's COST, for a fresh build without timings), so that the
+# two cores stay busy to the end.
+set_tests_properties(stats_report_quick PROPERTIES COST 400)
+set_tests_properties(study_kills PROPERTIES COST 200)
+set_tests_properties(stats_nested PROPERTIES COST 60)
 
 # Every input of the fuzzing corpus (tests/fuzz/corpus/config: the shipped configs, broken ones,
 # the regressions the fuzzer found) through `cdem config --check`: exit status 0 or 2, never a

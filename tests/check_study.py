@@ -202,7 +202,7 @@ def part_failure(args):
         message = [s.decode() for s in t["message"][()]]
         if status != ["error"] * len(status):
             fail(f"the impossible variant's realisations: status {status}, expected error")
-        if not all("does not fit" in m for m in message):
+        if not all("random sequential addition placed" in m for m in message):
             fail(f"their messages do not say why: {message}")
         strong = [s.decode() for s in f["cells/single_fibre/strong/realisations/status"][()]]
         if any(s not in ("failed", "max_strain") for s in strong):

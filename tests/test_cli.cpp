@@ -264,12 +264,37 @@ TEST_F(Cli, BadPackingFilesAreExitTwoAndNamed) {
 }
 
 TEST_F(Cli, UnreachableFibreFractionIsExitTwo) {
-    const auto cfg = file("f.toml", "[fibres]\narrangement = \"random\"\nradius = 3.0\n"
+    const auto cfg = file("f.toml", "[fibres]\narrangement = \"random\"\nradius = 4.0\n"
                                     "volume_fraction = 0.85\n");
     const auto r = run("pack " + cfg.string() + " -o " + (dir_ / "p.h5").string() + small_pack);
     EXPECT_EQ(r.status, 2) << r.output;
-    EXPECT_CONTAINS(r.output, "[fibres]");
+    EXPECT_CONTAINS(r.output,
+                    cfg.string() + ": impossible request: fibres.arrangement = \"random\"");
+    EXPECT_CONTAINS(r.output, "hexagonal close packing");
     EXPECT_FALSE(fs::exists(dir_ / "p.h5"));
+}
+
+// Requests no run can meet are refused before any work (core/feasibility.hpp), naming the keys.
+TEST_F(Cli, ImpossibleRequestsAreExitTwoBeforeAnyWork) {
+    const fs::path out = dir_ / "x.h5";
+    const std::string cases = std::string(CDEM_SOURCE_DIR) + "/configs/cases/";
+    const std::pair<std::string, std::string> requests[] = {
+        {cases + "plate_with_hole.toml --set hole.radius_ratio=0.49",
+         "impossible request: hole.radius_ratio = 0.49"},
+        {cases + "single_fibre.toml --set packing.target_compacity=0.9",
+         "impossible request: packing.target_compacity = 0.9"},
+        {cases + "single_fibre.toml --set fibres.radius=200", "one fibre does not fit the box"},
+        {cases + "single_fibre.toml --set fibres.radius=2", "key 'fibres.radius' = 2"},
+        {std::string(CDEM_SOURCE_DIR) + "/configs/demo/lattice_tension.toml --set "
+                                        "specimen.columns=100000 --set specimen.rows=100000",
+         "9999950000 disks need about"},
+    };
+    for (const auto& [arguments, message] : requests) {
+        const auto r = run("run " + arguments + " -o " + out.string());
+        EXPECT_EQ(r.status, 2) << arguments << "\n" << r.output;
+        EXPECT_CONTAINS(r.output, message);
+        EXPECT_FALSE(fs::exists(out));
+    }
 }
 
 TEST_F(Cli, ABoxNarrowerThanADiskIsExitTwoNotAHang) {

@@ -242,26 +242,38 @@ TEST(RandomLayout, ImpossibleTargetRefusedUpFrontWithTheNumbers) {
         << m2;
 }
 
-// Between RSA's jamming (~0.547) and close packing: RSA runs out of attempts in bounded time and
-// says how far it got.
+// Between RSA's saturation (0.547) and close packing: refused before the first draw, whatever
+// max_attempts (check_layout_feasible), saying why.
+TEST(RandomLayout, TargetAboveSaturationIsRefusedUpFront) {
+    const Box box{0.0, 0.0, 20.0, 20.0};
+    const auto s = random_settings(0.70, 0.0, 0.0, 1.0, 1'000'000'000);
+    const auto message = within_seconds(2.0, [&] { return message_of(s, box, 1); });
+    EXPECT_NE(message.find("target V_f = 0.7 needs 89 fibres"), std::string::npos) << message;
+    EXPECT_NE(message.find("saturates at 0.547 whatever max_attempts"), std::string::npos)
+        << message;
+    EXPECT_THROW(cdem::check_layout_feasible(s, box), cdem::LayoutError);
+}
+
+// Below saturation but more than the attempts allow: RSA runs out of attempts in bounded time
+// and says how far it got.
 TEST(RandomLayout, UnreachedTargetStopsAtMaxAttemptsAndSaysHowFarItGot) {
     const Box box{0.0, 0.0, 20.0, 20.0};
-    const auto s = random_settings(0.70, 0.0, 0.0, 1.0, 200'000);
+    const auto s = random_settings(0.52, 0.0, 0.0, 1.0, 20'000); // 66 fibres, 0.518 of the box
+    EXPECT_NO_THROW(cdem::check_layout_feasible(s, box));
     const auto seed = cdem::test::test_seed(20240705);
-    // ~0.03 s here; the limit leaves a factor of 60 for a loaded machine.
     const auto message = within_seconds(2.0, [&] { return message_of(s, box, seed); });
-    EXPECT_NE(message.find("target V_f = 0.7"), std::string::npos) << message;
-    EXPECT_NE(message.find("in 200000 attempts (max_attempts = 200000)"), std::string::npos)
+    EXPECT_NE(message.find("target V_f = 0.52"), std::string::npos) << message;
+    EXPECT_NE(message.find("in 20000 attempts (max_attempts = 20000)"), std::string::npos)
         << message;
-    EXPECT_NE(message.find("of 89 fibres"), std::string::npos) << message;
+    EXPECT_NE(message.find("of 66 fibres"), std::string::npos) << message;
     EXPECT_NE(message.find("min_gap 0"), std::string::npos) << message;
     EXPECT_NE(message.find("raise max_attempts"), std::string::npos) << message;
     const std::string key = "reached V_f = ";
     const auto at = message.find(key);
     ASSERT_NE(at, std::string::npos) << message;
     const double reached = std::stod(message.substr(at + key.size()));
-    EXPECT_GT(reached, 0.40) << message; // RSA of touching disks passes 0.4 in 2·10⁵ attempts
-    EXPECT_LT(reached, 0.70) << message;
+    EXPECT_GT(reached, 0.30) << message; // RSA of touching disks passes 0.3 in 2·10⁴ attempts
+    EXPECT_LT(reached, 0.52) << message;
 }
 
 TEST(RandomLayout, FibreLargerThanTheBoxOrLessThanHalfAFibreIsAnError) {
