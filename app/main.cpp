@@ -557,6 +557,26 @@ std::string study_note(const cdem::study::Progress& p, double elapsed) {
     return note;
 }
 
+// What a merge left out, on stderr: a line per damaged record (its file and what is wrong) and a
+// summary, and the note on an unreadable study.h5 it replaced. Returns the exit status: 2
+// (exit_bad_input: bad input files) when a record was damaged, else 0.
+int report_merge(const char* who, const std::string& dir,
+                 const std::vector<cdem::io::DamagedRecord>& damaged, const std::string& replaced) {
+    if (!replaced.empty())
+        std::fprintf(stderr, "%s: %s: replaced, rebuilt from the records\n", who, replaced.c_str());
+    for (const cdem::io::DamagedRecord& d : damaged)
+        std::fprintf(stderr, "%s: %s: %s\n", who, d.path.c_str(), d.reason.c_str());
+    if (damaged.empty())
+        return 0;
+    std::fprintf(stderr,
+                 "%s: %zu record%s damaged, not merged and left as %s: run the study again "
+                 "(`cdem study STUDY.toml -o %s`) to set %s aside as .corrupt and run %s again\n",
+                 who, damaged.size(), damaged.size() == 1 ? "" : "s",
+                 damaged.size() == 1 ? "it is" : "they are", dir.c_str(),
+                 damaged.size() == 1 ? "it" : "them", damaged.size() == 1 ? "it" : "them");
+    return exit_bad_input;
+}
+
 int study_command(const std::string& file, const std::string& dir, int threads, bool force,
                   const std::string& shard, bool json, bool quiet, bool check_state) {
     namespace st = cdem::study;
@@ -595,6 +615,7 @@ int study_command(const std::string& file, const std::string& dir, int threads, 
     }
     if (rank != 0)
         return 0;
+    const int merge_status = report_merge("study", dir, out.damaged, out.replaced);
     const double per_minute =
         out.seconds > 0.0 ? 60.0 * static_cast<double>(out.ran) / out.seconds : 0.0;
     if (json) {
@@ -602,10 +623,11 @@ int study_command(const std::string& file, const std::string& dir, int threads, 
                   << "\", \"folder\": \"" << dir << "\", \"realisations\": " << out.realisations
                   << ", \"already\": " << out.already << ", \"ran\": " << out.ran
                   << ", \"failed\": " << out.failed << ", \"merged\": " << out.merged
+                  << ", \"damaged\": " << out.damaged.size()
                   << ", \"seconds\": " << json_number(out.seconds)
                   << ", \"busy_seconds\": " << json_number(out.busy_seconds)
                   << ", \"per_minute\": " << json_number(per_minute) << "}\n";
-        return 0;
+        return merge_status;
     }
     std::printf("study '%s' (hash %s): %lld realisations in %zu cells; %lld already recorded, "
                 "%lld run now in %.1f s (%.2f per minute), %lld of them did not end normally\n",
@@ -619,19 +641,22 @@ int study_command(const std::string& file, const std::string& dir, int threads, 
     else
         std::printf("  shard %d/%d done; when every shard is: cdem collect %s\n", options.shard,
                     options.shards, dir.c_str());
-    return 0;
+    return merge_status;
 }
 
+// `cdem collect DIR`: every valid record merged; a damaged one named with what is wrong (exit
+// status 2), left as it is for `cdem study` to set aside and run again.
 int collect_command(const std::string& dir) {
     try {
-        const std::int64_t merged = cdem::study::collect(dir);
+        const cdem::study::CollectOutcome out = cdem::study::collect(dir);
         const auto study = cdem::study::read_folder(dir);
         const std::int64_t total =
             static_cast<std::int64_t>(study.cells.size()) * study.definition.realisations;
-        std::printf("collected %lld of %lld realisations: %s\n", static_cast<long long>(merged),
+        std::printf("collected %lld of %lld realisations: %s\n", static_cast<long long>(out.merged),
                     static_cast<long long>(total),
                     (std::filesystem::path(dir) / "study.h5").c_str());
-        return 0;
+        std::fflush(stdout);
+        return report_merge("collect", dir, out.damaged, out.replaced);
     } catch (const cdem::study::StudyError& e) {
         throw BadInput(e.what());
     }

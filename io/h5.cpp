@@ -5,14 +5,30 @@
 namespace cdem::h5 {
 
 namespace {
+herr_t innermost_error(unsigned, const H5E_error2_t* e, void* out) {
+    auto* text = static_cast<std::string*>(out);
+    if (text->empty() && e->desc && *e->desc)
+        *text = e->desc;
+    return 0;
+}
+
+// What the library says went wrong, from its error stack (not printed: quiet_errors), e.g.
+// "truncated file: eof = ..." or "data error detected by Fletcher32 checksum"; appended to the
+// message as " (...)".
+std::string failure_detail() {
+    std::string text;
+    H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, innermost_error, &text);
+    return text.empty() ? "" : " (" + text + ")";
+}
+
 hid_t checked(hid_t id, const std::string& what) {
     if (id < 0)
-        throw H5Error("HDF5: cannot " + what);
+        throw H5Error("HDF5: cannot " + what + failure_detail());
     return id;
 }
 void checked_status(herr_t status, const std::string& what) {
     if (status < 0)
-        throw H5Error("HDF5: cannot " + what);
+        throw H5Error("HDF5: cannot " + what + failure_detail());
 }
 
 Handle variable_string_type() {
@@ -171,6 +187,26 @@ void write(hid_t parent, const std::string& name, const std::vector<std::string>
     if (n > 0)
         checked_status(H5Dwrite(set.id(), type.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, texts.data()),
                        "write dataset " + name);
+}
+
+void read_whole(hid_t parent, const std::string& name) {
+    Handle set(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), H5Dclose, "open dataset " + name);
+    Handle type(H5Dget_type(set.id()), H5Tclose, "read the type of " + name);
+    if (H5Tis_variable_str(type.id()) > 0) {
+        (void)read_strings(parent, name);
+        return;
+    }
+    if (H5Tdetect_class(type.id(), H5T_VLEN) > 0)
+        return; // (cdem writes none: no sequences to reclaim)
+    Handle space(H5Dget_space(set.id()), H5Sclose, "read the dataspace of " + name);
+    const hssize_t n = H5Sget_simple_extent_npoints(space.id());
+    const std::size_t size = H5Tget_size(type.id());
+    if (n < 0 || size == 0)
+        throw H5Error("HDF5: cannot read the extent of dataset " + name);
+    std::vector<unsigned char> data(static_cast<std::size_t>(n) * size);
+    if (n > 0)
+        checked_status(H5Dread(set.id(), type.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()),
+                       "read dataset " + name);
 }
 
 std::vector<std::int64_t> read_int64s(hid_t parent, const std::string& name) {

@@ -1,5 +1,6 @@
 // Thin RAII over the HDF5 C API: just what the writers of io/ need. Every failure throws
-// H5Error naming the object, so a caller can remove a partial file and report.
+// H5Error naming the object and what the library said (its innermost error), so a caller can
+// remove a partial file and report.
 #pragma once
 
 #include <hdf5.h>
@@ -60,6 +61,9 @@ void write(hid_t parent, const std::string& name, const std::vector<std::string>
 std::vector<double> read_doubles(hid_t parent, const std::string& name);
 std::vector<std::int64_t> read_int64s(hid_t parent, const std::string& name);
 std::vector<std::string> read_strings(hid_t parent, const std::string& name);
+// Reads a dataset whole in its own type and drops it: throws if any of it cannot be read (a
+// checksum that fails, a chunk beyond the end of the file).
+void read_whole(hid_t parent, const std::string& name);
 // The dimensions of a dataset.
 std::vector<hsize_t> shape_of(hid_t parent, const std::string& name);
 // Whether the dataset's (or the attribute's) type is an integer, a float or a string.

@@ -35,8 +35,11 @@ void write_record(const std::filesystem::path& path, const std::string& resolved
 void write_failed_record(const std::filesystem::path& path, const std::string& resolved_toml,
                          const RecordStamp& stamp);
 
-// Whether PATH is a complete record of that study's cell and realisation; if not, why (missing,
-// not HDF5, no stamp or an incomplete one, another study, another realisation).
+// Whether PATH is a complete record of that study's cell and realisation; if not, why, in a few
+// words: "missing", "not an HDF5 file", "truncated: N of M bytes", "schema version V, expected
+// W", no stamp or an incomplete one, another study's, "realisation id mismatch: ...", "dataset
+// /X unreadable (...)". Every dataset of the file is read back whole (each is checksummed), so
+// a record this accepts is one the merge reads without an error.
 struct RecordCheck {
     bool valid = false;
     std::string reason;
@@ -56,10 +59,20 @@ struct StudyCell {
 };
 
 // Merges the records under `study_dir` into study_dir/study.h5 (atomically): per cell the table
-// of realisations (a row each, status "missing" where no valid record is), the curves, event
-// logs, main crack paths and failed disks as ragged arrays; `provenance` as attributes of
-// /provenance. Returns the number of valid records merged.
-std::int64_t write_study_file(const std::filesystem::path& study_dir,
+// of realisations (a row each, status "missing" where no valid record is, its message saying
+// why), the curves, event logs, main crack paths and failed disks as ragged arrays; `provenance`
+// as attributes of /provenance. A record is read whole and checked (check_record) before any of
+// it is merged: a damaged one is left out, reported in the outcome, and left as it is (the merge
+// changes no record). Throws only when study.h5 cannot be written.
+struct DamagedRecord {
+    std::filesystem::path path;
+    std::string reason; // check_record's
+};
+struct MergeOutcome {
+    std::int64_t merged = 0;            // valid records merged
+    std::vector<DamagedRecord> damaged; // present but not valid, in study order
+};
+MergeOutcome write_study_file(const std::filesystem::path& study_dir,
                               const std::vector<StudyCell>& cells, const std::string& study_hash,
                               const std::vector<std::pair<std::string, std::string>>& provenance);
 

@@ -126,8 +126,12 @@ StudyOutcome run_study_mpi(const ResolvedStudy& study, const std::filesystem::pa
         out.failed = p.failed;
         if (failed_write)
             throw StudyError(write_error);
-        if (options.shards == 1)
-            out.merged = collect(dir);
+        if (options.shards == 1) {
+            CollectOutcome merged = collect(dir);
+            out.merged = merged.merged;
+            out.damaged = std::move(merged.damaged);
+            out.replaced = std::move(merged.replaced);
+        }
     } else {
         std::int64_t n = 0;
         MPI_Bcast(&n, 1, MPI_INT64_T, 0, MPI_COMM_WORLD);

@@ -3,6 +3,8 @@
 #include "config/keys.hpp"
 #include "core/fracture.hpp"
 #include "core/specimen.hpp"
+#include "io/packing_file.hpp"
+#include "io/study_reader.hpp"
 
 #include <Eigen/Core>
 #include <boost/version.hpp>
@@ -72,6 +74,22 @@ std::string host_name() {
     return name;
 }
 
+// Renames a damaged record to PATH.corrupt, or PATH.2.corrupt, ... (the first name free: an
+// earlier one set aside is kept); returns the new name, empty when it cannot be renamed.
+std::string set_aside(const fs::path& path) {
+    for (int k = 1; k < 1000; ++k) {
+        char suffix[24];
+        std::snprintf(suffix, sizeof suffix, k == 1 ? ".corrupt" : ".%d.corrupt", k);
+        const fs::path aside = path.string() + suffix;
+        std::error_code error;
+        if (fs::exists(aside, error) || error)
+            continue;
+        fs::rename(path, aside, error);
+        return error ? std::string() : aside.string();
+    }
+    return "";
+}
+
 // Thrown from the progress callback when a realisation's time limit is reached.
 struct TimeLimitReached {};
 
@@ -95,7 +113,13 @@ void prepare_folder(const ResolvedStudy& study, const fs::path& dir, bool force)
         try {
             const ResolvedStudy h = read_definition(held, definition.string());
             other = "study '" + h.definition.name + "' (hash " + h.hash + ")";
-        } catch (const StudyError&) {
+        } catch (const StudyError& e) {
+            // Damaged, not another study's: --force would remove records that may be this
+            // study's.
+            if (!force)
+                throw StudyError(std::string(e.what()) +
+                                 ". Restore it (from study.h5, or from a copy) to resume; "
+                                 "--force starts the folder over, removing its records");
         }
         if (!force)
             throw StudyError(dir.string() + " holds " + other + ", not '" + study.definition.name +
@@ -121,10 +145,25 @@ void prepare_folder(const ResolvedStudy& study, const fs::path& dir, bool force)
 
 ResolvedStudy read_folder(const fs::path& dir) {
     const fs::path definition = dir / definition_file;
-    if (!fs::is_regular_file(definition))
+    std::error_code error;
+    if (!fs::exists(dir, error))
+        throw StudyError(dir.string() + ": no such folder");
+    if (!fs::is_directory(dir, error))
+        throw StudyError(dir.string() + ": not a folder (a study folder holds " +
+                         std::string(definition_file) + ", records/ and study.h5)");
+    if (!fs::is_regular_file(definition, error))
         throw StudyError(dir.string() + ": not a study folder (no " + std::string(definition_file) +
                          "; `cdem study STUDY.toml -o " + dir.string() + "` makes one)");
-    return read_definition(read_text(definition), definition.string());
+    std::ifstream in(definition, std::ios::binary);
+    std::stringstream text;
+    text << in.rdbuf();
+    if (!in || in.bad())
+        throw StudyError(definition.string() + ": cannot be read");
+    if (text.str().empty())
+        throw StudyError(definition.string() + ": empty (a study folder's definition, cut short?)");
+    if (text.str().find('\0') != std::string::npos)
+        throw StudyError(definition.string() + ": not a text file (damaged?)");
+    return read_definition(text.str(), definition.string());
 }
 
 std::vector<WorkItem> pending(const ResolvedStudy& study, const fs::path& dir, int shard,
@@ -145,10 +184,16 @@ std::vector<WorkItem> pending(const ResolvedStudy& study, const fs::path& dir, i
             if (check.valid)
                 continue;
             if (check.reason != "missing") {
-                std::error_code error;
-                fs::rename(path, path.string() + ".corrupt", error);
-                std::fprintf(stderr, "study: %s is %s: set aside as .corrupt, to be re-run\n",
-                             path.c_str(), check.reason.c_str());
+                const std::string aside = set_aside(path);
+                if (aside.empty()) {
+                    std::fprintf(stderr,
+                                 "study: %s: %s; it cannot be set aside (renamed), so it is left "
+                                 "as it is and not run again\n",
+                                 path.c_str(), check.reason.c_str());
+                    continue;
+                }
+                std::fprintf(stderr, "study: %s: %s; set aside as %s, to be run again\n",
+                             path.c_str(), check.reason.c_str(), aside.c_str());
             }
             out.push_back({c, r});
         }
@@ -271,8 +316,12 @@ StudyOutcome run_study(const ResolvedStudy& study, const fs::path& dir, const Ru
         std::rethrow_exception(fatal);
     out.ran = p.done;
     out.failed = p.failed;
-    if (options.shards == 1)
-        out.merged = collect(dir);
+    if (options.shards == 1) {
+        CollectOutcome merged = collect(dir);
+        out.merged = merged.merged;
+        out.damaged = std::move(merged.damaged);
+        out.replaced = std::move(merged.replaced);
+    }
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return out;
 }
@@ -316,7 +365,7 @@ std::vector<std::pair<std::string, std::string>> provenance(const ResolvedStudy&
     };
 }
 
-std::int64_t collect(const fs::path& dir) {
+CollectOutcome collect(const fs::path& dir) {
     const ResolvedStudy study = read_folder(dir);
     std::vector<io::StudyCell> cells;
     for (const Cell& c : study.cells) {
@@ -332,7 +381,22 @@ std::int64_t collect(const fs::path& dir) {
     }
     const auto p = provenance(study, dir);
     const std::lock_guard lock(hdf5_lock());
-    return io::write_study_file(dir, cells, study.hash, p);
+    CollectOutcome out;
+    // study.h5 is collect's own product, rebuilt from the records: one that does not read is
+    // replaced (nothing in it is lost: `cdem stats` recomputes /stats), and said so.
+    const fs::path file = dir / "study.h5";
+    std::error_code error;
+    if (fs::exists(file, error)) {
+        try {
+            (void)io::read_study_data(file);
+        } catch (const io::FileError& e) {
+            out.replaced = e.what();
+        }
+    }
+    io::MergeOutcome merged = io::write_study_file(dir, cells, study.hash, p);
+    out.merged = merged.merged;
+    out.damaged = std::move(merged.damaged);
+    return out;
 }
 
 } // namespace cdem::study

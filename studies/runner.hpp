@@ -9,7 +9,8 @@
 //
 // Nothing completed is lost by a kill: a record exists under its name only whole (write to a
 // temporary, fsync, rename), and a run of the same study skips every valid record. A record that
-// fails its check (cut short, corrupt, another study's) is set aside as .corrupt and re-run.
+// fails its check (cut short, corrupt, another schema version, another study's) is set aside as
+// .corrupt and re-run; collect merges the valid records and reports the damaged ones.
 #pragma once
 
 #include "io/study_file.hpp"
@@ -48,8 +49,12 @@ struct StudyOutcome {
     std::int64_t ran = 0;          // by this run
     std::int64_t failed = 0;       // of those: status error, unstable or time_limit
     std::int64_t merged = -1;      // valid records in study.h5; −1: not collected (a shard)
-    double seconds = 0.0;          // wall time of this run
-    double busy_seconds = 0.0;     // sum of the realisations' run times
+    // what the merge found damaged (a record damaged after this run checked it, or one that
+    // could not be set aside), and the note on a damaged study.h5 it replaced (collect)
+    std::vector<io::DamagedRecord> damaged;
+    std::string replaced;
+    double seconds = 0.0;      // wall time of this run
+    double busy_seconds = 0.0; // sum of the realisations' run times
 };
 
 // Creates the folder and its definition, or checks that it holds this study (the hash): another
@@ -59,7 +64,10 @@ void prepare_folder(const ResolvedStudy& study, const std::filesystem::path& dir
 ResolvedStudy read_folder(const std::filesystem::path& dir);
 
 // The realisations without a valid record, in study order (cells, then realisations), those of
-// shard k of n only (global index % n == k). Invalid records found are renamed to .corrupt.
+// shard k of n only (global index % n == k). A damaged record (io::check_record's reasons) is
+// renamed rNNNNNN.h5.corrupt (rNNNNNN.h5.2.corrupt, ... if that name is taken: no earlier one is
+// overwritten) and run again, with a line on stderr; one that cannot be renamed is left alone
+// and not run (its bytes are never overwritten), so collect reports it.
 std::vector<WorkItem> pending(const ResolvedStudy& study, const std::filesystem::path& dir,
                               int shard = 0, int shards = 1);
 
@@ -77,8 +85,16 @@ io::RecordStamp run_realisation(const ResolvedStudy& study, const WorkItem& item
 StudyOutcome run_study(const ResolvedStudy& study, const std::filesystem::path& dir,
                        const RunOptions& options, const ProgressFn& progress);
 
-// Merges the folder's records into study.h5; returns the number of valid records merged.
-std::int64_t collect(const std::filesystem::path& dir);
+// Merges the folder's records into study.h5 (rebuilt from the records: an unreadable study.h5
+// is replaced, `replaced` saying what was wrong with it). A damaged record is not merged and is
+// left as it is (reported in `damaged`; `cdem study` sets it aside and runs it again); a
+// missing one is neither (its row says "missing").
+struct CollectOutcome {
+    std::int64_t merged = 0;
+    std::vector<io::DamagedRecord> damaged;
+    std::string replaced; // "DIR/study.h5: what was wrong"; empty if it was readable or absent
+};
+CollectOutcome collect(const std::filesystem::path& dir);
 
 // The provenance attributes of study.h5: cdem version and git commit, compiler and flags,
 // library versions, the definition and its hash, seed, start and collect times, host.

@@ -336,6 +336,14 @@ ResolvedStudy read_definition(const std::string& text, const std::string& source
                          [&](const VariantEntry& e) { return e.name == c.variant; }))
             out.definition.variants.push_back({c.variant, {}});
     }
+    // The text `cdem study` wrote, byte for byte (what its hash and the records' stamps are
+    // of): anything else is a cut-short, damaged or hand-edited copy, whose cells may not be the
+    // study's even when it parses.
+    if (definition_text(out.definition, out.cells) != text)
+        throw StudyError(source +
+                         ": not the definition `cdem study` wrote (truncated, damaged or edited: "
+                         "it does not match its own contents); study.h5's /provenance attribute "
+                         "study_definition holds a copy");
     out.text = text;
     out.hash = hash_of(text);
     return out;

@@ -63,10 +63,12 @@ add_test(NAME h5py_reads_the_failure_file
 # the threads, shards, MPI ranks (OpenMPI, 1 and 3 ranks, oversubscribed on 2 cores) or kills
 # (20, seeded, in the run, write and collect phases); unwritable output (ulimit -f)
 # (seeded, CDEM_TEST_SEED or --seed); failing realisations recorded; a realisation re-run alone;
-# another study's folder refused; the layout of study.h5. Label "study": release preset only
+# another study's folder refused; the layout of study.h5; damaged records (truncated, a failed
+# checksum, not HDF5, another schema version) named by collect and run again by study, bad
+# study folders refused (part damaged). Label "study": release preset only
 # (under the sanitizers a realisation of the tiny study takes 10 s, and these parts run dozens;
 # the runner's code runs under them in test_study).
-foreach(part threads shards resume mpi failure rerun refuse layout diskfull kills)
+foreach(part threads shards resume mpi failure rerun refuse layout diskfull kills damaged)
   add_test(NAME study_${part}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_study.py $<TARGET_FILE:cdem>
                    ${CMAKE_CURRENT_SOURCE_DIR}/data/study_tiny.toml

@@ -2,12 +2,14 @@
 """Checks of the study runner through the command line (ctest runs each part): results are
 the same, in every record and dataset but timing and host provenance, whatever the thread
 count, shard split, MPI rank count or interruption history (20 seeded kills while running,
-writing a record and collecting); a damaged record is set aside; output that cannot be written
+writing a record and collecting); a damaged record is set aside, and collect merges the others
+and names it with what is wrong; bad study folders are refused; output that cannot be written
 stops the study cleanly and it resumes; a failing realisation is recorded; a realisation re-runs
 alone bit for bit; another study's folder is refused.
 
 Usage: tests/check_study.py CDEM STUDY.toml WORK_DIR PART [--seed S] [--kills K]
-PART: threads | shards | resume | mpi | failure | rerun | refuse | layout | diskfull | kills
+PART: threads | shards | resume | mpi | failure | rerun | refuse | layout | diskfull | kills |
+      damaged
 
 Two runs are compared dataset by dataset and attribute by attribute (the bytes of each array):
 every record file of the study folder and study.h5, leaving out only /provenance, the
@@ -454,13 +456,170 @@ def part_diskfull(args):
         fail("a failed collect left study.h5.partial")
 
 
+def file_digest(path):
+    return open(path, "rb").read()
+
+
+def expect_message(p, words, what):
+    message = p.stderr.strip()
+    for w in words:
+        if w not in message:
+            fail(f"{what}: the message does not say '{w}':\n{message}")
+
+
+def part_damaged(args):
+    """Records damaged after the fact, four ways: (a) truncated, (b) bytes of its final-frame
+    positions overwritten (the checksum fails), (c) not HDF5, (d) another schema version; a
+    damaged study.h5 (truncated, then garbage). `cdem collect`: exit status 2, each record named
+    on stderr with what is wrong, study.h5 rebuilt with exactly the valid records (the damaged
+    ones "missing"), nothing deleted or changed; `cdem study` then sets exactly those four aside
+    as .corrupt (their bytes kept) and runs them again, with results equal to the untouched
+    run. Then `cdem run --from-study` and `cdem collect` on bad folders: exit status 2 and the
+    file named; a damaged study.h5 does not stop --from-study (it reads study.toml only)."""
+    ref = reference(args)
+    out = os.path.join(args.work, "damaged")
+    shutil.copytree(ref, out)
+    rec = lambda variant, r: os.path.join(out, f"records/single_fibre/{variant}/r00000{r}.h5")
+    truncated, checksum, not_hdf5, version = (rec("strong", 0), rec("strong", 1),
+                                              rec("impossible", 2), rec("strong", 3))
+    with open(truncated, "r+b") as f:
+        f.truncate(os.path.getsize(truncated) * 2 // 3)
+    frames = "/particles/all/position/value"
+    with h5py.File(checksum, "r") as f:
+        d = f[frames]
+        offset = d.id.get_offset()  # None: chunked (one checksummed chunk)
+        if offset is None:
+            info = d.id.get_chunk_info(0)
+            offset, size = info.byte_offset, info.size
+        else:
+            size = d.id.get_storage_size()
+    with open(checksum, "r+b") as f:
+        f.seek(offset + size // 2)
+        chunk = f.read(16)
+        f.seek(offset + size // 2)
+        f.write(bytes(b ^ 0xFF for b in chunk))
+    with open(not_hdf5, "w") as f:
+        f.write("a copy gone wrong: not HDF5 at all\n")
+    with h5py.File(version, "r+") as f:
+        f.attrs["cdem_schema_version"] = np.int64(7)
+    damaged = {truncated: ["truncated: "], checksum: [frames, "unreadable", "Fletcher32"],
+               not_hdf5: ["not an HDF5 file"], version: ["schema version 7, expected 1"]}
+    files_before = {r: file_digest(os.path.join(out, r)) for r in records_of(out)}
+    study_h5 = os.path.join(out, "study.h5")
+    whole = file_digest(study_h5)
+    for label, bad in (("truncated", whole[: len(whole) // 2]), ("garbage", b"\x89HDF garbage" * 9)):
+        open(study_h5, "wb").write(bad)
+        p = run([args.cdem, "collect", out], expect=2)
+        print(p.stderr.strip())
+        expect_message(p, [study_h5, "replaced"], f"collect over a {label} study.h5")
+        lines = p.stderr.strip().splitlines()
+        for path, words in damaged.items():
+            line = [x for x in lines if path in x]
+            if len(line) != 1:
+                fail(f"collect: {path} is not named once on stderr:\n{p.stderr}")
+            for w in words:
+                if w not in line[0]:
+                    fail(f"collect: the line for {path} does not say '{w}': {line[0]}")
+        expect_message(p, ["4 records damaged", f"cdem study STUDY.toml -o {out}"], "collect")
+        if "collected 4 of 8 realisations" not in p.stdout:
+            fail(f"collect did not merge the 4 valid records: {p.stdout}")
+        after = {r: file_digest(os.path.join(out, r)) for r in records_of(out)}
+        if after != files_before:
+            fail("collect changed, added or removed record files: "
+                 f"{sorted(set(after) ^ set(files_before))}")
+    # study.h5 holds exactly the valid records: the damaged rows "missing" and empty, the others
+    # those of the untouched run
+    with h5py.File(study_h5, "r") as f, h5py.File(os.path.join(ref, "study.h5"), "r") as g:
+        for variant in ("strong", "impossible"):
+            a = f[f"cells/single_fibre/{variant}"]
+            b = g[f"cells/single_fibre/{variant}"]
+            status = [x.decode() for x in a["realisations/status"][()]]
+            message = [x.decode() for x in a["realisations/message"][()]]
+            expected = [x.decode() for x in b["realisations/status"][()]]
+            oa, ob = a["curves/offsets"][()], b["curves/offsets"][()]
+            for r in range(4):
+                if rec(variant, r) in damaged:
+                    if status[r] != "missing" or not message[r] or oa[r + 1] != oa[r]:
+                        fail(f"{variant} r{r} (damaged): status {status[r]} '{message[r]}', "
+                             f"{oa[r + 1] - oa[r]} curve rows in study.h5")
+                    continue
+                if status[r] != expected[r]:
+                    fail(f"{variant} r{r}: status {status[r]}, the untouched run's {expected[r]}")
+                for name in b["curves"]:
+                    if name != "offsets" and not same_value(
+                            a["curves"][name][oa[r]:oa[r + 1]], b["curves"][name][ob[r]:ob[r + 1]]):
+                        fail(f"{variant} r{r}: curve column {name} differs from the untouched run")
+    print("collect: the 4 damaged records named with their reasons, the 4 valid ones merged, "
+          "nothing deleted, study.h5 rebuilt")
+    p = study(args.cdem, args.study, out, "--threads", "2")
+    if "4 already recorded, 4 run now" not in p.stdout:
+        fail(f"the resumed study did not run exactly the 4 damaged records again: {p.stdout}")
+    for path in damaged:
+        if file_digest(path + ".corrupt") != files_before[os.path.relpath(path, out)]:
+            fail(f"{path}: not set aside with its damaged bytes as .corrupt")
+        expect_message(p, [path, "set aside as " + path + ".corrupt"], "study (resume)")
+    compare_studies(ref, out)
+    print("resume: exactly the 4 damaged records set aside (bytes kept) and run again, results "
+          "equal to the untouched run")
+
+    # bad study folders
+    bad = os.path.join(args.work, "bad")
+    os.makedirs(bad)
+    toml = os.path.join(bad, "study.toml")
+    definition = file_digest(os.path.join(ref, "study.toml"))
+
+    def refused(words, label):
+        for cmd in ([args.cdem, "run", "--from-study", bad, "--realisation", "0", "--case",
+                     "single_fibre", "--variant", "strong", "-o",
+                     os.path.join(args.work, "rerun.h5"), "--quiet"],
+                    [args.cdem, "collect", bad]):
+            p = run(cmd, expect=2)
+            print("   ", p.stderr.strip())
+            expect_message(p, words, f"{cmd[1]} of {label}")
+            if os.path.exists(os.path.join(bad, "study.h5")) and cmd[1] == "collect":
+                fail(f"collect of {label} wrote a study.h5")
+
+    shutil.rmtree(bad)
+    refused([bad], "a missing folder")
+    os.makedirs(bad)
+    refused([bad, "not a study folder", "study.toml"], "a folder that is not a study")
+    open(toml, "wb").write(b"\x00\x13\xfe garbage \x00" * 40)
+    refused([toml, "not a text file"], "a garbage study.toml")
+    open(toml, "wb").write(b"")
+    refused([toml, "empty"], "an empty study.toml")
+    for cut in (len(definition) // 2, len(definition) - 30):
+        open(toml, "wb").write(definition[:cut])
+        refused([toml], f"study.toml cut at {cut} of {len(definition)} bytes")
+    # cut where it still parses (the last cell dropped), and a line added: not what cdem wrote
+    open(toml, "wb").write(definition[:definition.rindex(b"\n[[cell]]") + 1])
+    refused([toml, "not the definition `cdem study` wrote"], "study.toml without its last cell")
+    open(toml, "wb").write(definition + b"# a note\n")
+    refused([toml, "not the definition `cdem study` wrote"], "a study.toml with a line added")
+    shutil.copy(args.study, toml)
+    refused([toml, "not a study folder's definition"], "a study file as study.toml")
+    # study.h5 is not read by --from-study: damaged, it runs all the same
+    open(toml, "wb").write(definition)
+    outside = os.path.join(args.work, "rerun.h5")
+    for label, content in (("garbage", b"garbage"), ("truncated", whole[: len(whole) // 3])):
+        open(os.path.join(bad, "study.h5"), "wb").write(content)
+        p = run([args.cdem, "run", "--from-study", bad, "--realisation", "9", "--case",
+                 "single_fibre", "--variant", "strong", "-o", outside], expect=2)
+        expect_message(p, ["--realisation 9"], f"--from-study with a {label} study.h5")
+    shutil.copy(os.path.join(ref, "study.h5"), os.path.join(bad, "study.h5"))
+    with h5py.File(os.path.join(bad, "study.h5"), "r+") as f:
+        f.attrs["cdem_schema_version"] = np.int64(99)
+    run([args.cdem, "run", "--from-study", bad, "--realisation", "0", "--case", "single_fibre",
+         "--variant", "strong", "-o", outside, "--quiet"])
+    print("bad folders: exit status 2 and the file named; --from-study reads no study.h5")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("cdem")
     ap.add_argument("study")
     ap.add_argument("work")
     ap.add_argument("part", choices=["threads", "shards", "resume", "mpi", "failure", "rerun",
-                                     "refuse", "layout", "diskfull", "kills"])
+                                     "refuse", "layout", "diskfull", "kills", "damaged"])
     ap.add_argument("--seed", type=int, default=int(os.environ.get("CDEM_TEST_SEED", "20261216")))
     ap.add_argument("--kills", type=int, default=20)
     args = ap.parse_args()

@@ -212,12 +212,23 @@ TEST(StudyFolder, PendingSkipsValidRecordsAndSetsAsideDamagedOnes) {
     // A record of the same study under another realisation's name is not that realisation's.
     fs::copy_file(dir / record_path(s.cells[1], 0), damaged);
     EXPECT_EQ(pending(s, dir).size(), 7u);
+    // set aside under the next free name: the first one set aside is kept
+    EXPECT_TRUE(fs::exists(damaged.string() + ".2.corrupt"));
+    EXPECT_TRUE(fs::exists(damaged.string() + ".corrupt"));
     const cdem::io::RecordCheck check = cdem::io::check_record(
         dir / record_path(s.cells[1], 0), "other", "single_fibre", "impossible", 0);
     EXPECT_FALSE(check.valid);
     EXPECT_NE(check.reason.find("another study"), std::string::npos) << check.reason;
     // collect: one valid record merged, the rest "missing".
-    EXPECT_EQ(collect(dir), 1);
+    EXPECT_EQ(collect(dir).merged, 1);
+    // collect leaves a damaged record as it is and reports it
+    std::ofstream(damaged) << "not a record";
+    const CollectOutcome merged = collect(dir);
+    EXPECT_EQ(merged.merged, 1);
+    ASSERT_EQ(merged.damaged.size(), 1u);
+    EXPECT_EQ(merged.damaged[0].path, damaged);
+    EXPECT_EQ(merged.damaged[0].reason, "not an HDF5 file");
+    EXPECT_TRUE(fs::exists(damaged));
     fs::remove_all(dir);
 }
 
