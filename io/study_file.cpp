@@ -333,6 +333,8 @@ RecordCheck inspect_record(const std::filesystem::path& path, const std::string&
     std::error_code error;
     if (!std::filesystem::is_regular_file(path, error))
         return {false, "missing"};
+    if (std::filesystem::file_size(path, error) == 0 && !error)
+        return {false, "empty (0 bytes)"};
     h5::quiet_errors();
     if (H5Fis_hdf5(path.c_str()) <= 0)
         return {false, "not an HDF5 file"};

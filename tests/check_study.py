@@ -468,11 +468,12 @@ def expect_message(p, words, what):
 
 
 def part_damaged(args):
-    """Records damaged after the fact, four ways: (a) truncated, (b) bytes of its final-frame
-    positions overwritten (the checksum fails), (c) not HDF5, (d) another schema version; a
+    """Records damaged after the fact, five ways: (a) truncated, (b) bytes of its frame
+    positions overwritten (the checksum fails), (c) not HDF5, (d) another schema version, (e)
+    empty; a
     damaged study.h5 (truncated, then garbage). `cdem collect`: exit status 2, each record named
     on stderr with what is wrong, study.h5 rebuilt with exactly the valid records (the damaged
-    ones "missing"), nothing deleted or changed; `cdem study` then sets exactly those four aside
+    ones "missing"), nothing deleted or changed; `cdem study` then sets exactly those five aside
     as .corrupt (their bytes kept) and runs them again, with results equal to the untouched
     run. Then `cdem run --from-study` and `cdem collect` on bad folders: exit status 2 and the
     file named; a damaged study.h5 does not stop --from-study (it reads study.toml only)."""
@@ -502,8 +503,11 @@ def part_damaged(args):
         f.write("a copy gone wrong: not HDF5 at all\n")
     with h5py.File(version, "r+") as f:
         f.attrs["cdem_schema_version"] = np.int64(7)
+    empty = rec("impossible", 0)
+    open(empty, "wb").close()
     damaged = {truncated: ["truncated: "], checksum: [frames, "unreadable", "Fletcher32"],
-               not_hdf5: ["not an HDF5 file"], version: ["schema version 7, expected 1"]}
+               not_hdf5: ["not an HDF5 file"], version: ["schema version 7, expected 1"],
+               empty: ["empty (0 bytes)"]}
     files_before = {r: file_digest(os.path.join(out, r)) for r in records_of(out)}
     study_h5 = os.path.join(out, "study.h5")
     whole = file_digest(study_h5)
@@ -520,9 +524,9 @@ def part_damaged(args):
             for w in words:
                 if w not in line[0]:
                     fail(f"collect: the line for {path} does not say '{w}': {line[0]}")
-        expect_message(p, ["4 records damaged", f"cdem study STUDY.toml -o {out}"], "collect")
-        if "collected 4 of 8 realisations" not in p.stdout:
-            fail(f"collect did not merge the 4 valid records: {p.stdout}")
+        expect_message(p, ["5 records damaged", f"cdem study STUDY.toml -o {out}"], "collect")
+        if "collected 3 of 8 realisations" not in p.stdout:
+            fail(f"collect did not merge the 3 valid records: {p.stdout}")
         after = {r: file_digest(os.path.join(out, r)) for r in records_of(out)}
         if after != files_before:
             fail("collect changed, added or removed record files: "
@@ -549,17 +553,17 @@ def part_damaged(args):
                     if name != "offsets" and not same_value(
                             a["curves"][name][oa[r]:oa[r + 1]], b["curves"][name][ob[r]:ob[r + 1]]):
                         fail(f"{variant} r{r}: curve column {name} differs from the untouched run")
-    print("collect: the 4 damaged records named with their reasons, the 4 valid ones merged, "
+    print("collect: the 5 damaged records named with their reasons, the 3 valid ones merged, "
           "nothing deleted, study.h5 rebuilt")
     p = study(args.cdem, args.study, out, "--threads", "2")
-    if "4 already recorded, 4 run now" not in p.stdout:
-        fail(f"the resumed study did not run exactly the 4 damaged records again: {p.stdout}")
+    if "3 already recorded, 5 run now" not in p.stdout:
+        fail(f"the resumed study did not run exactly the 5 damaged records again: {p.stdout}")
     for path in damaged:
         if file_digest(path + ".corrupt") != files_before[os.path.relpath(path, out)]:
             fail(f"{path}: not set aside with its damaged bytes as .corrupt")
         expect_message(p, [path, "set aside as " + path + ".corrupt"], "study (resume)")
     compare_studies(ref, out)
-    print("resume: exactly the 4 damaged records set aside (bytes kept) and run again, results "
+    print("resume: exactly the 5 damaged records set aside (bytes kept) and run again, results "
           "equal to the untouched run")
 
     # bad study folders
