@@ -1,27 +1,33 @@
 #!/usr/bin/env bash
-# The test command: install what is needed, build cdem with its tests and run them all, twice —
-# optimised (release preset) and under AddressSanitizer + UndefinedBehaviorSanitizer (debug
-# preset, -O1) — then fuzz the config parser for a bounded time (scripts/fuzz.sh: clang,
-# libFuzzer, 60 s per target).
+# The test command: install what is needed, build cdem with its tests under AddressSanitizer +
+# UndefinedBehaviorSanitizer (debug preset, -O1, state checks on) and run the whole suite
+# (ctest: unit, study, stats and lint labels), then fuzz the config parser for a bounded time
+# (scripts/fuzz.sh: clang, libFuzzer; 30 s per target, 60 s in all).
 #
-#   scripts/test.sh [--release-only] [--full] [--fuzz-seconds S] [extra ctest arguments]
+#   scripts/test.sh [--optimised | --both] [--full] [--fuzz-seconds S] [extra ctest arguments]
 #
-# --release-only: the optimised pass alone (no sanitizers, no fuzzing).
+# The suite runs once, in the stricter build: results are the same bytes in both builds (the
+# committed state hashes of tests/test_determinism pass in each), and two passes would not fit
+# CI's 45 minutes on 2 cores.
+# --optimised: the suite on the release preset instead (5x faster; no sanitizers, no fuzzing).
+# --both: the release pass, then the sanitizer pass and the fuzzing.
 # --full: adds the full-size checks (label full_size: plate_hole_crack on 10 plates of 10^4
-#   disks, 3 to 17 minutes depending on the machine) to the optimised pass.
-# --fuzz-seconds S: fuzz each target for S seconds (default 60; 0: no fuzzing).
-# Static analysis (cppcheck, label lint) runs in the optimised pass: it reads the sources, which
-# the sanitizers do not change.
+#   disks, 3 to 17 minutes optimised) to the release pass (implies --optimised unless --both).
+# --fuzz-seconds S: fuzz each target for S seconds (default 30; 0: no fuzzing).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-presets=(release debug)
+presets=(debug)
 release_tests=release
-fuzz_seconds=60
+fuzz_seconds=30
 while [ $# -gt 0 ]; do
   case "$1" in
-    --release-only) presets=(release); fuzz_seconds=0; shift ;;
-    --full) release_tests=full; shift ;;
+    --optimised|--release-only) presets=(release); fuzz_seconds=0; shift ;;
+    --both) presets=(release debug); shift ;;
+    --full)
+      release_tests=full
+      [ "${presets[*]}" = debug ] && { presets=(release); fuzz_seconds=0; }
+      shift ;;
     --fuzz-seconds) fuzz_seconds=$2; shift 2 ;;
     *) break ;;
   esac

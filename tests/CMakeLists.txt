@@ -84,10 +84,10 @@ cdem_test(test_analysis)
 target_link_libraries(test_analysis PRIVATE cdem_study)
 # `cdem stats` and `cdem report` through the command line (tests/check_stats.py): the numbers
 # against SciPy/NumPy on a small study of two variants (tests/data/study_stats.toml, 15 s), its
-# outputs (JSON, CSV, /stats), bad files refused; and the report of the quick study
-# (configs/studies/quick.toml, the main job's, 2 to 6 minutes on 2 cores) built and checked by
-# tests/check_report.py. The parts share their study (a resource lock); label "stats"; both
-# presets (the quick study's report takes about 6 minutes under the sanitizers).
+# outputs (JSON, CSV, /stats), bad files refused; and the report of the quick study's three
+# arrangements at a quarter of its size (tests/data/study_report.toml) built and checked by
+# tests/check_report.py (the quick study itself is the main job's, scripts/main.sh). The parts
+# share their study (a resource lock); label "stats"; both presets.
 foreach(part values outputs errors)
   add_test(NAME stats_${part}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_stats.py $<TARGET_FILE:cdem>
@@ -101,14 +101,14 @@ add_test(NAME stats_nested
                  ${CMAKE_CURRENT_SOURCE_DIR}/data/study_nested.toml
                  ${CMAKE_CURRENT_BINARY_DIR}/stats_nested_check nested)
 set_tests_properties(stats_nested PROPERTIES TIMEOUT 900 LABELS stats)
-add_test(NAME stats_report_quick
+add_test(NAME stats_report
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_stats.py $<TARGET_FILE:cdem>
-                 ${PROJECT_SOURCE_DIR}/configs/studies/quick.toml
+                 ${CMAKE_CURRENT_SOURCE_DIR}/data/study_report.toml
                  ${CMAKE_CURRENT_BINARY_DIR}/report_check report)
-set_tests_properties(stats_report_quick PROPERTIES TIMEOUT 1800 LABELS stats)
+set_tests_properties(stats_report PROPERTIES TIMEOUT 1800 LABELS stats)
 # The longest tests start first (ctest's COST, for a fresh build without timings), so that the
 # two cores stay busy to the end.
-set_tests_properties(stats_report_quick PROPERTIES COST 400)
+set_tests_properties(stats_report PROPERTIES COST 100)
 set_tests_properties(study_kills PROPERTIES COST 200)
 set_tests_properties(stats_nested PROPERTIES COST 60)
 

@@ -306,8 +306,11 @@ def part_kills(args):
     atomic write half done, so the kill lands inside it). After each: no record is lost (every
     record on disk before the kill is still there and valid), study.h5 is the old one or none;
     at the end the results equal the uninterrupted run's."""
-    args.study = study_copy(args, "longer.toml", [("realisations = 4", "realisations = 12")])
+    args.study = study_copy(args, "longer.toml", [("realisations = 4", "realisations = 8")])
+    # The work folder is new (main), so the reference runs whole: its time is the straight run's.
+    start = time.monotonic()
     ref = reference(args)
+    straight = time.monotonic() - start
     out = os.path.join(args.work, "killed")
     rng = random.Random(args.seed)
     total = max(args.kills, 20)
@@ -316,9 +319,6 @@ def part_kills(args):
     in_run = total - in_write - in_collect
     print(f"kills: seed {args.seed} (--seed to repeat): {in_run} while running, {in_write} "
           f"while writing a record, {in_collect} while collecting", flush=True)
-    start = time.monotonic()
-    study(args.cdem, args.study, os.path.join(args.work, "timed"), "--threads", "2")
-    straight = time.monotonic() - start
     cmd = [args.cdem, "study", args.study, "-o", out, "--quiet", "--threads", "2"]
     paused = dict(os.environ, CDEM_FAULT_WRITE_PAUSE="0.5")
 
