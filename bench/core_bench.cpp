@@ -13,10 +13,15 @@
 #include <boost/random/mersenne_twister.hpp>
 #include <boost/random/uniform_real_distribution.hpp>
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <iterator>
 #include <map>
 #include <memory>
+#include <string>
 #include <utility>
 
 namespace {
@@ -162,6 +167,39 @@ void BM_FullStep(benchmark::State& state) {
     report_counts(state, m.particles.size(), intact_bonds(m.bonds));
 }
 
+// The side n of the square lattice (n columns, n rows) of exactly `disks` disks, or 0 when no
+// square lattice has that many. disks(n, n) = n² - floor(n / 2) grows with n, so the search is short.
+std::int64_t square_lattice_side(std::int64_t disks) {
+    for (std::int64_t n = 2; cdem::triangular_lattice_disks(n, n) <= disks; ++n)
+        if (cdem::triangular_lattice_disks(n, n) == disks)
+            return n;
+    return 0;
+}
+
+// BM_FullStep under the name scripts rely on: BM_Step/<disks>, the single argument being the
+// disk count of the square lattice (the same cached fixture as BM_FullStep/columns:n/rows:n), and
+// the same counters, ns_per_bond_step among them (bench/peers/lammps_ratio.sh reads it).
+void BM_Step(benchmark::State& state) {
+    const std::int64_t n = square_lattice_side(state.range(0));
+    if (n == 0) {
+        state.SkipWithError("no square triangular lattice has that many disks");
+        return;
+    }
+    Model m = loaded_tension_model(n, n);
+    if (static_cast<std::int64_t>(m.particles.size()) != state.range(0)) {
+        state.SkipWithError("lattice has an unexpected number of disks");
+        return;
+    }
+    for (auto _ : state) {
+        cdem::step(m);
+        benchmark::DoNotOptimize(m.particles.x.data());
+        benchmark::DoNotOptimize(m.particles.vx.data());
+        benchmark::DoNotOptimize(m.boundaries.data());
+        benchmark::ClobberMemory();
+    }
+    report_counts(state, m.particles.size(), intact_bonds(m.bonds));
+}
+
 // columns × rows = 100², 200², 400²: 9 950, 39 900 and 159 800 disks, about 3 bonds per disk.
 void lattice_sizes(benchmark::internal::Benchmark* b) {
     b->ArgNames({"columns", "rows"});
@@ -170,9 +208,61 @@ void lattice_sizes(benchmark::internal::Benchmark* b) {
     b->UseRealTime()->Unit(benchmark::kMicrosecond);
 }
 
+constexpr std::int64_t step_sizes[] = {9950, 39900, 159800}; // the disks of lattice_sizes
+
 BENCHMARK(BM_BeamForces)->Apply(lattice_sizes);
 BENCHMARK(BM_FullStep)->Apply(lattice_sizes);
+BENCHMARK(BM_Step)
+    ->Arg(step_sizes[0])
+    ->Arg(step_sizes[1])
+    ->Arg(step_sizes[2])
+    ->UseRealTime()
+    ->Unit(benchmark::kMicrosecond);
+
+// CDEM_BENCH_STEP_DISKS=N[,N...] registers BM_Step/N for other square-lattice disk counts (the
+// peer comparison, bench/peers/lammps_ratio.sh, asks for the size it was given). Returns false,
+// with a message, on a count no square lattice has.
+bool register_extra_step_sizes() {
+    const char* env = std::getenv("CDEM_BENCH_STEP_DISKS");
+    if (env == nullptr)
+        return true;
+    std::string list(env);
+    std::size_t start = 0;
+    while (start <= list.size()) {
+        const std::size_t end = std::min(list.find(',', start), list.size());
+        const std::string item = list.substr(start, end - start);
+        start = end + 1;
+        if (item.empty())
+            continue;
+        char* tail = nullptr;
+        const long long disks = std::strtoll(item.c_str(), &tail, 10);
+        if (*tail != '\0' || disks <= 0 || square_lattice_side(disks) == 0) {
+            std::fprintf(stderr,
+                         "CDEM_BENCH_STEP_DISKS: %s is not the disk count of a square lattice "
+                         "(n columns, n rows: n² - floor(n/2) disks)\n",
+                         item.c_str());
+            return false;
+        }
+        if (std::find(std::begin(step_sizes), std::end(step_sizes), disks) != std::end(step_sizes))
+            continue; // registered already
+        benchmark::RegisterBenchmark("BM_Step", BM_Step)
+            ->Arg(disks)
+            ->UseRealTime()
+            ->Unit(benchmark::kMicrosecond);
+    }
+    return true;
+}
 
 } // namespace
 
-BENCHMARK_MAIN();
+// BENCHMARK_MAIN() with the extra sizes registered after the flags are read.
+int main(int argc, char** argv) {
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv))
+        return 1;
+    if (!register_extra_step_sizes())
+        return 1;
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}

@@ -107,6 +107,10 @@ def step_table(rows):
             continue
         parts = name.split("/")
         dims = {k: v for k, v in (p.split(":") for p in parts[1:] if ":" in p)}
+        if not dims and len(parts) > 1 and parts[1].isdigit():
+            # BM_Step/<disks>: the square lattice of that many disks (n² - floor(n/2))
+            side = next((n for n in range(2, int(parts[1])) if n * n - n // 2 == int(parts[1])), "?")
+            dims = {"columns": side, "rows": side}
         lattice = f"{dims.get('columns', '?')}x{dims.get('rows', '?')}"
         cv = aggs.get("cv")
         # The counters' cv: Google Benchmark 1.7 scales the time columns of _cv rows like times.

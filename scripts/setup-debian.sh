@@ -26,6 +26,12 @@ if [ "${1:-}" = --fuzz ]; then
   packages+=(clang libclang-rt-14-dev)
 fi
 
+# peer yardstick (bench/peers/lammps_ratio.sh, which asks for it with --peers): LAMMPS, to time a
+# harmonic-bond lattice beside cdem's step in the same run; not needed by the build, the tests or CI
+if [ "${1:-}" = --peers ]; then
+  packages+=(lammps)
+fi
+
 missing=()
 for p in "${packages[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
