@@ -168,7 +168,8 @@ void BM_FullStep(benchmark::State& state) {
 }
 
 // The side n of the square lattice (n columns, n rows) of exactly `disks` disks, or 0 when no
-// square lattice has that many. disks(n, n) = n² - floor(n / 2) grows with n, so the search is short.
+// square lattice has that many. disks(n, n) = n² - floor(n / 2) grows with n, so the search is
+// short.
 std::int64_t square_lattice_side(std::int64_t disks) {
     for (std::int64_t n = 2; cdem::triangular_lattice_disks(n, n) <= disks; ++n)
         if (cdem::triangular_lattice_disks(n, n) == disks)
