@@ -25,7 +25,7 @@ steps=""
 repeats=5
 csv=""
 reference=1
-usage() { sed -n '5,12p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2; exit 2; }
+usage() { sed -n '6,14p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2; exit 2; }
 while [ $# -gt 0 ]; do
   case "$1" in
     --disks) disks="${2:?}"; reference=0; shift 2 ;;
