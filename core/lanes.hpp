@@ -22,10 +22,11 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
-// Optimised builds only: at -O0 (the sanitizer preset) GCC ignores gnu::flatten, the four-lane
-// helpers stay out-of-line calls from the target("avx2") functions, and a 256-bit vector passed
-// between code compiled with and without AVX breaks the ABI (garbage results, not a crash).
-// Unoptimised builds therefore run the two-lane path, which gives the same bits.
+// Optimised code only: at -O0 GCC ignores gnu::flatten, the four-lane helpers stay out-of-line
+// calls from the target("avx2") functions, and a 256-bit vector passed between code compiled
+// with and without AVX breaks the ABI (garbage results, not a crash). Unoptimised code
+// therefore runs the two-lane path, which gives the same bits. (The sanitizer preset compiles
+// the libraries at -O1, with the four-lane path, and the test files at -O0, without it.)
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && defined(__OPTIMIZE__)
 #include <immintrin.h>
 #define CDEM_LANES_AVX2 1 // a four-lane path compiled with target("avx2"), chosen at run time
@@ -119,27 +120,12 @@ inline bool all(M m) {
 // The width of the loops that have both paths: 4 where the CPU has AVX2 (and CDEM_LANES_AVX2 is
 // built), else 2. set_width(2) or set_width(4) forces one (tests, benchmarks; 4 only where
 // available), set_width(0) restores the automatic choice. Results do not depend on it.
-inline std::atomic<int>& forced_width() {
-    static std::atomic<int> w{0};
-    return w;
-}
-inline bool avx2_available() {
-#if defined(CDEM_LANES_AVX2)
-    static const bool has = __builtin_cpu_supports("avx2");
-    return has;
-#else
-    return false;
-#endif
-}
-inline int width_in_use() {
-    const int forced = forced_width().load(std::memory_order_relaxed);
-    if (forced == 2 || (forced == 4 && avx2_available()))
-        return forced;
-    return avx2_available() ? 4 : 2;
-}
-inline void set_width(int w) {
-    forced_width().store(w, std::memory_order_relaxed);
-}
+// Defined in lanes.cpp, not inline: CDEM_LANES_AVX2 follows the optimisation level, which may
+// differ between the library and a file that includes this header (the sanitizer build compiles
+// the tests at -O0), and the library's own answer is the one that must hold for its loops.
+bool avx2_available();
+int width_in_use();
+void set_width(int w);
 
 } // namespace lanes
 

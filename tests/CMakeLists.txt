@@ -12,6 +12,12 @@ function(cdem_test name)
     CDEM_BINARY="$<TARGET_FILE:cdem>"
     CDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(${name} cdem)
+  # Under the sanitizers the test files themselves compile at -O0 (half the time of -O1): the
+  # work they test runs in the libraries, compiled at the preset's -O1, and ASan and UBSan
+  # instrument both alike. The test command's build is the sanitizer build, in CI's budget.
+  if(CDEM_SANITIZE)
+    target_compile_options(${name} PRIVATE -O0)
+  endif()
   set(label ${ARGN})
   if(NOT label)
     set(label unit)
@@ -20,6 +26,11 @@ function(cdem_test name)
 endfunction()
 
 cdem_test(test_beam)
+# test_beam calls the four-lane (AVX2) beam kernel itself, which exists only in optimised code
+# (core/lanes.hpp): it keeps the libraries' -O1 under the sanitizers.
+if(CDEM_SANITIZE)
+  target_compile_options(test_beam PRIVATE -O1)
+endif()
 cdem_test(test_bonding)
 cdem_test(test_step)
 cdem_test(test_verification)
