@@ -153,10 +153,8 @@ void BM_BeamForces(benchmark::State& state) {
 
 // The whole explicit step on a tension specimen: boundary velocities, kick and drift, forces,
 // reactions, damping and the second kick. Each call starts from the same warmed-up state.
-void BM_FullStep(benchmark::State& state) {
-    Model m = loaded_tension_model(state.range(0), state.range(1));
-    if (!has_expected_size(state, m.particles))
-        return;
+// The timed loop of the full-step benchmarks, and their counters.
+void time_steps(benchmark::State& state, Model& m) {
     for (auto _ : state) {
         cdem::step(m);
         benchmark::DoNotOptimize(m.particles.x.data());
@@ -165,6 +163,13 @@ void BM_FullStep(benchmark::State& state) {
         benchmark::ClobberMemory();
     }
     report_counts(state, m.particles.size(), intact_bonds(m.bonds));
+}
+
+void BM_FullStep(benchmark::State& state) {
+    Model m = loaded_tension_model(state.range(0), state.range(1));
+    if (!has_expected_size(state, m.particles))
+        return;
+    time_steps(state, m);
 }
 
 // The side n of the square lattice (n columns, n rows) of exactly `disks` disks, or 0 when no
@@ -191,14 +196,7 @@ void BM_Step(benchmark::State& state) {
         state.SkipWithError("lattice has an unexpected number of disks");
         return;
     }
-    for (auto _ : state) {
-        cdem::step(m);
-        benchmark::DoNotOptimize(m.particles.x.data());
-        benchmark::DoNotOptimize(m.particles.vx.data());
-        benchmark::DoNotOptimize(m.boundaries.data());
-        benchmark::ClobberMemory();
-    }
-    report_counts(state, m.particles.size(), intact_bonds(m.bonds));
+    time_steps(state, m);
 }
 
 // columns × rows = 100², 200², 400²: 9 950, 39 900 and 159 800 disks, about 3 bonds per disk.

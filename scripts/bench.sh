@@ -15,19 +15,7 @@ cmake --preset bench
 # Only the benchmark and what it links: the app and the I/O library are not needed here.
 cmake --build build/bench -j "${CDEM_BENCH_JOBS:-2}" --target cdem_bench
 
-sanitise() {
-  tr '[:upper:]' '[:lower:]' |
-    sed -E 's/\((r|tm)\)//g; s/(^|[^a-z0-9])(cpu|processor)([^a-z0-9]|$)/\1\3/g' |
-    sed -E 's/[^a-z0-9]+/-/g; s/^-+//; s/-+$//' | cut -c1-48 | sed -E 's/-+$//'
-}
-if [ -n "${CDEM_BENCH_MACHINE:-}" ]; then
-  machine="$(printf '%s' "$CDEM_BENCH_MACHINE" | sanitise)"
-else
-  # x86 kernels name the CPU in "model name"; some ARM kernels do not, hence the fallback.
-  model="$(grep -m1 -i '^model name' /proc/cpuinfo | cut -d: -f2- || true)"
-  [ -n "$model" ] || model="$(uname -m)"
-  machine="$(printf '%s' "$model" | sanitise)-$(nproc)cpu"
-fi
+machine="$("$root/bench/machine_name.sh")"
 
 
 # Other processes share the caches and, on virtual machines, often the physical core: a busy

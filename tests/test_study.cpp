@@ -201,7 +201,8 @@ TEST(StudyFolder, PendingSkipsValidRecordsAndSetsAsideDamagedOnes) {
     // A realisation of the impossible variant: quick, and recorded as an error.
     const cdem::io::RecordStamp stamp = run_realisation(s, {1, 0}, dir);
     EXPECT_EQ(stamp.status, "error");
-    EXPECT_NE(stamp.message.find("random sequential addition placed"), std::string::npos) << stamp.message;
+    EXPECT_NE(stamp.message.find("random sequential addition placed"), std::string::npos)
+        << stamp.message;
     EXPECT_EQ(pending(s, dir).size(), 7u);
     // Not HDF5 under a record's name: set aside and pending again.
     const fs::path damaged = dir / record_path(s.cells[1], 1);

@@ -50,19 +50,7 @@ if [ -z "$lmp" ]; then
   exit 3
 fi
 
-# The machine name of scripts/bench.sh (same rules, same override).
-sanitise() {
-  tr '[:upper:]' '[:lower:]' |
-    sed -E 's/\((r|tm)\)//g; s/(^|[^a-z0-9])(cpu|processor)([^a-z0-9]|$)/\1\3/g' |
-    sed -E 's/[^a-z0-9]+/-/g; s/^-+//; s/-+$//' | cut -c1-48 | sed -E 's/-+$//'
-}
-if [ -n "${CDEM_BENCH_MACHINE:-}" ]; then
-  machine="$(printf '%s' "$CDEM_BENCH_MACHINE" | sanitise)"
-else
-  model="$(grep -m1 -i '^model name' /proc/cpuinfo | cut -d: -f2- || true)"
-  [ -n "$model" ] || model="$(uname -m)"
-  machine="$(printf '%s' "$model" | sanitise)-$(nproc)cpu"
-fi
+machine="$("$root/bench/machine_name.sh")"
 if [ -z "$csv" ]; then
   if [ "$reference" = 1 ]; then csv="bench/results/${machine}-peers.csv"; else csv="build/bench/${machine}-peers.csv"; fi
 fi
