@@ -13,3 +13,7 @@ target_link_libraries(cdem_contact_bench PRIVATE cdem_core Boost::headers benchm
 add_executable(cdem_failure_bench failure_bench.cpp)
 target_link_libraries(cdem_failure_bench PRIVATE cdem_config benchmark::benchmark)
 target_compile_definitions(cdem_failure_bench PRIVATE CDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The machine's streaming bound for the roofline of the step (stream_bench.cpp: a triad at
+# cache-resident and memory-sized working sets); its own executable, its counters being its own.
+add_executable(cdem_stream_bench stream_bench.cpp)
+target_link_libraries(cdem_stream_bench PRIVATE cdem_flags benchmark::benchmark)
