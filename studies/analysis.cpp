@@ -341,12 +341,21 @@ StudyStats analyse(const io::StudyData& data, const AnalysisOptions& options,
 
 namespace {
 
-std::string number(double v) {
+// v by a printf format taking a precision ("%.*g", "%.*f"), or `missing` when it is not finite:
+// JSON's null, an empty CSV cell, a dash in the tables.
+std::string printed(double v, const char* format, int precision, const char* missing) {
     if (!std::isfinite(v))
-        return "null";
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.17g", v);
+        return missing;
+    char buf[48];
+    std::snprintf(buf, sizeof buf, format, precision, v);
     return buf;
+}
+
+// Every digit that tells doubles apart, so the JSON and CSV read back to the same values.
+constexpr int round_trip_digits = 17;
+
+std::string number(double v) {
+    return printed(v, "%.*g", round_trip_digits, "null");
 }
 
 std::string quoted(const std::string& s) {
@@ -571,19 +580,11 @@ std::string cell_name(const CellStats& c) {
 }
 
 std::string fixed(double v, int precision) {
-    if (!std::isfinite(v))
-        return "-";
-    char buf[48];
-    std::snprintf(buf, sizeof buf, "%.*f", precision, v);
-    return buf;
+    return printed(v, "%.*f", precision, "-");
 }
 
 std::string general(double v) {
-    if (!std::isfinite(v))
-        return "-";
-    char buf[48];
-    std::snprintf(buf, sizeof buf, "%.3g", v);
-    return buf;
+    return printed(v, "%.*g", 3, "-");
 }
 
 std::string padded(const std::string& s, std::size_t w) {
@@ -591,11 +592,7 @@ std::string padded(const std::string& s, std::size_t w) {
 }
 
 std::string csv_number(double v) {
-    if (!std::isfinite(v))
-        return "";
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.17g", v);
-    return buf;
+    return printed(v, "%.*g", round_trip_digits, "");
 }
 
 } // namespace
