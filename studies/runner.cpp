@@ -1,6 +1,7 @@
 #include "runner.hpp"
 
 #include "config/keys.hpp"
+#include "config/load.hpp"
 #include "core/fracture.hpp"
 #include "core/specimen.hpp"
 #include "io/packing_file.hpp"
@@ -154,16 +155,19 @@ ResolvedStudy read_folder(const fs::path& dir) {
     if (!fs::is_regular_file(definition, error))
         throw StudyError(dir.string() + ": not a study folder (no " + std::string(definition_file) +
                          "; `cdem study STUDY.toml -o " + dir.string() + "` makes one)");
-    std::ifstream in(definition, std::ios::binary);
-    std::stringstream text;
-    text << in.rdbuf();
-    if (!in || in.bad())
-        throw StudyError(definition.string() + ": cannot be read");
-    if (text.str().empty())
+    // The reader every config goes through: bounded (a definition longer than
+    // config::max_file_bytes is not one), and it names the file when it cannot be read.
+    std::string text;
+    try {
+        text = config::read_text(definition, "study folder's definition");
+    } catch (const config::ConfigError& e) {
+        throw StudyError(e.what());
+    }
+    if (text.empty())
         throw StudyError(definition.string() + ": empty (a study folder's definition, cut short?)");
-    if (text.str().find('\0') != std::string::npos)
+    if (text.find('\0') != std::string::npos)
         throw StudyError(definition.string() + ": not a text file (damaged?)");
-    return read_definition(text.str(), definition.string());
+    return read_definition(text, definition.string());
 }
 
 std::vector<WorkItem> pending(const ResolvedStudy& study, const fs::path& dir, int shard,
