@@ -7,6 +7,7 @@
 #include "core/calibration.hpp"
 #include "core/feasibility.hpp"
 #include "core/fracture.hpp"
+#include "core/parallel.hpp"
 #include "core/tools.hpp"
 #include "core/uniaxial_tension.hpp"
 #include "core/verification.hpp"
@@ -872,6 +873,11 @@ int main(int argc, char** argv) {
     run->add_option("--realisation", from_realisation, "with --from-study: the realisation id");
     run->add_option("--case", from_case, "with --from-study: the case of the cell");
     run->add_option("--variant", from_variant, "with --from-study: the variant of the cell");
+    int run_threads = 1;
+    run->add_option("--threads", run_threads,
+                    "threads inside the run (OpenMP; worth it from about 10^5 disks): the results "
+                    "are the same bytes at any count")
+        ->check(CLI::Range(1, 1024));
     bool run_check_state = false;
     run->add_flag("--check-state", run_check_state,
                   "check the whole state every loading.record_every steps (finite values, bond "
@@ -1024,6 +1030,7 @@ int main(int argc, char** argv) {
 
     try {
         if (*run) {
+            cdem::parallel::set_threads(run_threads);
             if (!from_study.empty()) {
                 if (!config_path.empty() || run_seed || !overrides.empty())
                     throw BadInput("--from-study takes the realisation's config from the study "

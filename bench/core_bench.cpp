@@ -5,6 +5,7 @@
 #include "core/bonding.hpp"
 #include "core/lattice.hpp"
 #include "core/model.hpp"
+#include "core/parallel.hpp"
 #include "core/settings.hpp"
 #include "core/step.hpp"
 #include "core/uniaxial_tension.hpp"
@@ -199,6 +200,14 @@ void BM_Step(benchmark::State& state) {
     time_steps(state, m);
 }
 
+// BM_Step on `threads` threads inside the step (core/parallel.hpp): BM_StepThreads/<disks>/
+// threads:<t>, the same fixture and counters. Real time, since the threads' CPU time adds up.
+void BM_StepThreads(benchmark::State& state) {
+    cdem::parallel::set_threads(static_cast<int>(state.range(1)));
+    BM_Step(state);
+    cdem::parallel::set_threads(1);
+}
+
 // columns × rows = 100², 200², 400²: 9 950, 39 900 and 159 800 disks, about 3 bonds per disk.
 void lattice_sizes(benchmark::internal::Benchmark* b) {
     b->ArgNames({"columns", "rows"});
@@ -215,6 +224,11 @@ BENCHMARK(BM_Step)
     ->Arg(step_sizes[0])
     ->Arg(step_sizes[1])
     ->Arg(step_sizes[2])
+    ->UseRealTime()
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StepThreads)
+    ->ArgNames({"", "threads"})
+    ->ArgsProduct({{step_sizes[1], step_sizes[2]}, {1, 2}})
     ->UseRealTime()
     ->Unit(benchmark::kMicrosecond);
 

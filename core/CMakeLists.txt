@@ -22,7 +22,8 @@ add_library(cdem_core
   tools.cpp
   state_check.cpp
   feasibility.cpp
-  lanes.cpp)
+  lanes.cpp
+  parallel.cpp)
 target_include_directories(cdem_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cdem_core PUBLIC cdem_flags Boost::headers Eigen3::Eigen OpenMP::OpenMP_CXX)
 # The state-checking mode on by default (core/state_check.hpp; the sanitizer preset's tests).

@@ -5,6 +5,7 @@
 #include "bonds.hpp"
 #include "boundary.hpp"
 #include "contact.hpp"
+#include "force_gather.hpp"
 #include "interface.hpp"
 #include "particles.hpp"
 #include "settings.hpp"
@@ -54,6 +55,9 @@ struct Model {
     double time = 0.0;
     std::int64_t step = 0;
     double damping_work = 0.0; // energy dissipated by damping since t = 0 [J]
+    // Scratch of the threaded beam loop (core/force_gather.hpp): no state, only memory reused
+    // from step to step.
+    BeamForceGather beam_gather;
 };
 
 } // namespace cdem

@@ -3,10 +3,15 @@
 #include "beam_lanes.hpp"
 #include "bond_force.hpp"
 #include "lanes.hpp"
+#include "parallel.hpp"
+
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <vector>
 
 // -Wpsabi (core/lanes.hpp): the four-lane templates below return 256-bit vectors, and are only
 // inlined into the target("avx2") functions.
@@ -68,12 +73,15 @@ inline Kicked<V> half_kick_lanes(const Particles& p, std::size_t k, double half_
                          omega + half_dt * load(&p.torque[k]) / load(&p.inertia[k]))};
 }
 
+// The per-disk stages work on the disks first … end − 1, so that threads can take ranges of them:
+// each disk's values depend on that disk alone, and lanes give the scalar loop's bits, so any
+// split gives the same bits.
 template <class V>
-void kick_and_drift_lanes(Particles& p, double dt) {
+void kick_and_drift_lanes(Particles& p, double dt, std::size_t first, std::size_t end) {
     constexpr std::size_t w = lanes::width<V>;
     const double h = 0.5 * dt;
-    const std::size_t n = p.size();
-    std::size_t k = 0;
+    const std::size_t n = end;
+    std::size_t k = first;
     for (; k + w <= n; k += w) {
         const Kicked<V> v = half_kick_lanes<V>(p, k, h);
         lanes::store(&p.vx[k], v.vx);
@@ -92,11 +100,11 @@ void kick_and_drift_lanes(Particles& p, double dt) {
 }
 
 template <class V>
-void kick_lanes(Particles& p, double dt) {
+void kick_lanes(Particles& p, double dt, std::size_t first, std::size_t end) {
     constexpr std::size_t w = lanes::width<V>;
     const double h = 0.5 * dt;
-    const std::size_t n = p.size();
-    std::size_t k = 0;
+    const std::size_t n = end;
+    std::size_t k = first;
     for (; k + w <= n; k += w) {
         const Kicked<V> v = half_kick_lanes<V>(p, k, h);
         lanes::store(&p.vx[k], v.vx);
@@ -110,13 +118,16 @@ void kick_lanes(Particles& p, double dt) {
 // The loop over beams: blocks of bonds evaluated by beam_block (core/beam_lanes.hpp), then added in
 // bond order, so that every disk sums the same terms in the same order as a loop over
 // bond_response would.
+// Whether bond k adds a force in the beam loop: intact, and not left to the interface loop.
+inline bool carries_force(const Bonds& b, std::size_t k, bool skip_interface) {
+    return b.state[k] == BondState::intact &&
+           !(skip_interface && b.family[k] == BondFamily::interface);
+}
+
 template <class V>
 void beam_forces_lanes(const Bonds& b, Particles& p, bool skip_interface) {
     const std::size_t n = b.size();
-    auto carries = [&](std::size_t k) {
-        return b.state[k] == BondState::intact &&
-               !(skip_interface && b.family[k] == BondFamily::interface);
-    };
+    auto carries = [&](std::size_t k) { return carries_force(b, k, skip_interface); };
     auto add = [&](std::size_t k, double fx, double fy, double torque_i, double torque_j) {
         const std::int32_t i = b.i[k], j = b.j[k];
         p.fx[i] += fx;
@@ -143,6 +154,95 @@ void beam_forces_lanes(const Bonds& b, Particles& p, bool skip_interface) {
         const BeamResponse rk = bond_response(b, p, k);
         add(k, rk.fx, rk.fy, rk.torque_i, rk.torque_j);
     }
+}
+
+// The first pass of the threaded loop (core/force_gather.hpp): the responses of bonds
+// first … end − 1 into the per-bond arrays. `first` is a multiple of the block size, so the
+// blocks are those of beam_forces_lanes and the values its bits.
+template <class V>
+void bond_responses_lanes(const Bonds& b, const Particles& p, bool skip_interface,
+                          std::size_t first, std::size_t end, BeamForceGather& g) {
+    constexpr std::size_t w = BeamBlockOf<V>::size;
+    BeamBlockOf<V> r;
+    std::size_t k = first;
+    for (; k + w <= end; k += w) {
+        beam_block<false>(b, p, k, r);
+        for (std::size_t q = 0; q < w; ++q) {
+            g.fx[k + q] = r.fx[q];
+            g.fy[k + q] = r.fy[q];
+            g.torque_i[k + q] = r.torque_i[q];
+            g.torque_j[k + q] = r.torque_j[q];
+            g.carries[k + q] = carries_force(b, k + q, skip_interface);
+        }
+    }
+    for (; k < end; ++k) {
+        g.carries[k] = carries_force(b, k, skip_interface);
+        if (!g.carries[k])
+            continue;
+        const BeamResponse rk = bond_response(b, p, k);
+        g.fx[k] = rk.fx;
+        g.fy[k] = rk.fy;
+        g.torque_i[k] = rk.torque_i;
+        g.torque_j[k] = rk.torque_j;
+    }
+}
+
+// The second pass: disks first … end − 1 add the responses of their bonds in ascending bond id,
+// with the operations beam_forces_lanes's `add` applies to them (+= on disk i, −= on disk j for
+// the force; each end's own torque), starting from the forces they already hold.
+void gather_bond_responses(const BeamForceGather& g, Particles& p, std::size_t first,
+                           std::size_t end) {
+    for (std::size_t d = first; d < end; ++d) {
+        double fx = p.fx[d], fy = p.fy[d], torque = p.torque[d];
+        const auto from = static_cast<std::size_t>(g.first[d]),
+                   to = static_cast<std::size_t>(g.first[d + 1]);
+        for (std::size_t e = from; e < to; ++e) {
+            const std::size_t k = g.incidence[e] >> 1;
+            if (!g.carries[k])
+                continue;
+            if (g.incidence[e] & 1u) {
+                fx -= g.fx[k];
+                fy -= g.fy[k];
+                torque += g.torque_j[k];
+            } else {
+                fx += g.fx[k];
+                fy += g.fy[k];
+                torque += g.torque_i[k];
+            }
+        }
+        p.fx[d] = fx;
+        p.fy[d] = fy;
+        p.torque[d] = torque;
+    }
+}
+
+// The incidence rows of the bonds on the disks, by a counting sort over the bonds in id order
+// (so each row comes out in ascending bond id), and room for the responses.
+void build_gather(const Bonds& b, std::size_t disks, BeamForceGather& g) {
+    const std::size_t n = b.size();
+    if (n > (std::size_t{1} << 31) - 1)
+        throw std::length_error("threaded beam loop: more than 2^31 - 1 bonds");
+    g.first.assign(disks + 1, 0);
+    for (std::size_t k = 0; k < n; ++k) {
+        ++g.first[static_cast<std::size_t>(b.i[k]) + 1];
+        ++g.first[static_cast<std::size_t>(b.j[k]) + 1];
+    }
+    for (std::size_t d = 0; d < disks; ++d)
+        g.first[d + 1] += g.first[d];
+    g.incidence.resize(2 * n);
+    std::vector<std::int64_t> fill(g.first.begin(), g.first.end() - 1);
+    for (std::size_t k = 0; k < n; ++k) {
+        const auto code = static_cast<std::uint32_t>(2 * k);
+        g.incidence[static_cast<std::size_t>(fill[static_cast<std::size_t>(b.i[k])]++)] = code;
+        g.incidence[static_cast<std::size_t>(fill[static_cast<std::size_t>(b.j[k])]++)] = code + 1u;
+    }
+    g.fx.resize(n);
+    g.fy.resize(n);
+    g.torque_i.resize(n);
+    g.torque_j.resize(n);
+    g.carries.resize(n);
+    g.built_for_bonds = n;
+    g.built_for_disks = disks;
 }
 
 // Σ (1 − D) U over intact bonds, in bond order, as a scalar loop sums it.
@@ -195,13 +295,14 @@ inline V damping_force_lanes(V force, V velocity, V mass, const Damping& d,
     return lanes::select<V>(held, zero, one) * (local - d.viscous * mass * velocity);
 }
 
+// The damping of disks first … end − 1, and the power it takes out of them, summed in disk order.
 template <class V>
-double damping_lanes(Particles& p, const Damping& d) {
+double damping_lanes(Particles& p, const Damping& d, std::size_t first, std::size_t end) {
     constexpr std::size_t w = lanes::width<V>;
     auto load = [](const double* at) { return lanes::load<V>(at); };
-    const std::size_t n = p.size();
+    const std::size_t n = end;
     double power = 0.0;
-    std::size_t k = 0;
+    std::size_t k = first;
     for (; k + w <= n; k += w) {
         const std::uint8_t* held = &p.held[k];
         const V vx = load(&p.vx[k]), vy = load(&p.vy[k]), omega = load(&p.omega[k]);
@@ -237,22 +338,31 @@ double damping_lanes(Particles& p, const Damping& d) {
 #if defined(CDEM_LANES_AVX2)
 // The four-lane instances, compiled for AVX2 (without FMA: -ffp-contract=off and no "fma" target)
 // and flattened so that the lane helpers are compiled with them; used where the CPU has AVX2.
-[[gnu::target("avx2"), gnu::flatten]] void kick_and_drift_avx2(Particles& p, double dt) {
-    kick_and_drift_lanes<lanes::f64x4>(p, dt);
+[[gnu::target("avx2"), gnu::flatten]] void kick_and_drift_avx2(Particles& p, double dt,
+                                                               std::size_t first, std::size_t end) {
+    kick_and_drift_lanes<lanes::f64x4>(p, dt, first, end);
 }
-[[gnu::target("avx2"), gnu::flatten]] void kick_avx2(Particles& p, double dt) {
-    kick_lanes<lanes::f64x4>(p, dt);
+[[gnu::target("avx2"), gnu::flatten]] void kick_avx2(Particles& p, double dt, std::size_t first,
+                                                     std::size_t end) {
+    kick_lanes<lanes::f64x4>(p, dt, first, end);
 }
 [[gnu::target("avx2"), gnu::flatten]] void beam_forces_avx2(const Bonds& b, Particles& p,
                                                             bool skip_interface) {
     beam_forces_lanes<lanes::f64x4>(b, p, skip_interface);
 }
+[[gnu::target("avx2"), gnu::flatten]] void bond_responses_avx2(const Bonds& b, const Particles& p,
+                                                               bool skip_interface,
+                                                               std::size_t first, std::size_t end,
+                                                               BeamForceGather& g) {
+    bond_responses_lanes<lanes::f64x4>(b, p, skip_interface, first, end, g);
+}
 [[gnu::target("avx2"), gnu::flatten]] double strain_energy_avx2(const Bonds& b,
                                                                 const Particles& p) {
     return strain_energy_lanes<lanes::f64x4>(b, p);
 }
-[[gnu::target("avx2"), gnu::flatten]] double damping_avx2(Particles& p, const Damping& d) {
-    return damping_lanes<lanes::f64x4>(p, d);
+[[gnu::target("avx2"), gnu::flatten]] double damping_avx2(Particles& p, const Damping& d,
+                                                          std::size_t first, std::size_t end) {
+    return damping_lanes<lanes::f64x4>(p, d, first, end);
 }
 
 bool four_lanes() {
@@ -260,14 +370,86 @@ bool four_lanes() {
 }
 #endif
 
+// The width-dispatched range functions the threads call. The OpenMP regions below are in plain
+// functions: a region inside a target("avx2") function would be outlined without that target,
+// and its lane helpers compiled for two lanes.
+void kick_and_drift_range(Particles& p, double dt, std::size_t first, std::size_t end) {
+#if defined(CDEM_LANES_AVX2)
+    if (four_lanes())
+        return kick_and_drift_avx2(p, dt, first, end);
+#endif
+    kick_and_drift_lanes<lanes::f64x2>(p, dt, first, end);
+}
+void kick_range(Particles& p, double dt, std::size_t first, std::size_t end) {
+#if defined(CDEM_LANES_AVX2)
+    if (four_lanes())
+        return kick_avx2(p, dt, first, end);
+#endif
+    kick_lanes<lanes::f64x2>(p, dt, first, end);
+}
+double damping_range(Particles& p, const Damping& d, std::size_t first, std::size_t end) {
+#if defined(CDEM_LANES_AVX2)
+    if (four_lanes())
+        return damping_avx2(p, d, first, end);
+#endif
+    return damping_lanes<lanes::f64x2>(p, d, first, end);
+}
+void bond_responses_range(const Bonds& b, const Particles& p, bool skip_interface,
+                          std::size_t first, std::size_t end, BeamForceGather& g) {
+#if defined(CDEM_LANES_AVX2)
+    if (four_lanes())
+        return bond_responses_avx2(b, p, skip_interface, first, end, g);
+#endif
+    bond_responses_lanes<lanes::f64x2>(b, p, skip_interface, first, end, g);
+}
+
+// Thread `t` of `count`'s share of n items: a contiguous range whose first item is a multiple of
+// `align` (the lane or block width), so that every range's lanes are the one-thread loop's.
+struct Range {
+    std::size_t first, end;
+};
+Range share(std::size_t n, int t, int count, std::size_t align) {
+    const std::size_t per =
+        (n + static_cast<std::size_t>(count) - 1) / static_cast<std::size_t>(count);
+    const std::size_t chunk = (per + align - 1) / align * align;
+    const std::size_t first = std::min(n, static_cast<std::size_t>(t) * chunk);
+    return {first, std::min(n, first + chunk)};
+}
+
+// Below this many items per thread a stage runs on one: the fork and join would cost more.
+constexpr std::size_t min_items_per_thread = 2048;
+
+int threads_for(std::size_t n) {
+    const int wanted = parallel::threads();
+    if (wanted <= 1)
+        return 1;
+    const auto useful = static_cast<int>(std::max<std::size_t>(1, n / min_items_per_thread));
+    return std::min(wanted, useful);
+}
+
+// f(first, end) over the disks, split over the threads.
+template <class F>
+void over_disk_ranges(std::size_t n, F&& f) {
+    const int count = threads_for(n);
+    if (count == 1)
+        return f(std::size_t{0}, n);
+#pragma omp parallel num_threads(count)
+    {
+        const Range r = share(n, omp_get_thread_num(), omp_get_num_threads(), 8);
+        f(r.first, r.end);
+    }
+}
+
+// The damping power is summed over fixed chunks of disks, each in disk order, then over the
+// chunks in order: a sum whose order is the same at any thread count.
+constexpr std::size_t power_chunk = 4096;
+
 } // namespace
 
 void kick_and_drift(Particles& p, double dt) {
-#if defined(CDEM_LANES_AVX2)
-    if (four_lanes())
-        return kick_and_drift_avx2(p, dt);
-#endif
-    kick_and_drift_lanes<lanes::f64x2>(p, dt);
+    over_disk_ranges(p.size(), [&](std::size_t first, std::size_t end) {
+        kick_and_drift_range(p, dt, first, end);
+    });
 }
 
 void clear_forces(Particles& p) {
@@ -282,6 +464,25 @@ void accumulate_beam_forces(const Bonds& b, Particles& p, bool skip_interface) {
         return beam_forces_avx2(b, p, skip_interface);
 #endif
     beam_forces_lanes<lanes::f64x2>(b, p, skip_interface);
+}
+
+void accumulate_beam_forces(const Bonds& b, Particles& p, bool skip_interface,
+                            BeamForceGather& gather) {
+    const int count = threads_for(b.size());
+    if (count == 1)
+        return accumulate_beam_forces(b, p, skip_interface);
+    if (gather.built_for_bonds != b.size() || gather.built_for_disks != p.size())
+        build_gather(b, p.size(), gather);
+    const std::size_t n = b.size(), disks = p.size();
+#pragma omp parallel num_threads(count)
+    {
+        const int t = omp_get_thread_num(), of = omp_get_num_threads();
+        const Range bonds = share(n, t, of, BeamBlockOf<lanes::f64x4>::size);
+        bond_responses_range(b, p, skip_interface, bonds.first, bonds.end, gather);
+#pragma omp barrier
+        const Range own = share(disks, t, of, 1);
+        gather_bond_responses(gather, p, own.first, own.end);
+    }
 }
 
 void apply_point_loads(const std::vector<PointLoad>& loads, Particles& p) {
@@ -309,19 +510,34 @@ void measure_reactions(std::vector<BoundarySet>& sets, const Particles& p) {
 double apply_damping(Particles& p, const Damping& d) {
     if (d.local == 0.0 && d.viscous == 0.0)
         return 0.0;
-#if defined(CDEM_LANES_AVX2)
-    if (four_lanes())
-        return damping_avx2(p, d);
-#endif
-    return damping_lanes<lanes::f64x2>(p, d);
+    const std::size_t n = p.size(), chunks = (n + power_chunk - 1) / power_chunk;
+    // One buffer per calling thread (studies step several models at once); the workers reach
+    // the caller's through this reference, since a thread_local name means each thread's own.
+    thread_local std::vector<double> buffer;
+    std::vector<double>& partial = buffer;
+    partial.assign(chunks, 0.0);
+    auto chunk = [&](std::size_t c) {
+        partial[c] = damping_range(p, d, c * power_chunk, std::min(n, (c + 1) * power_chunk));
+    };
+    const int count = threads_for(n);
+    if (count == 1) {
+        for (std::size_t c = 0; c < chunks; ++c)
+            chunk(c);
+    } else {
+        const auto signed_chunks = static_cast<std::int64_t>(chunks);
+#pragma omp parallel for num_threads(count) schedule(static)
+        for (std::int64_t c = 0; c < signed_chunks; ++c)
+            chunk(static_cast<std::size_t>(c));
+    }
+    double power = 0.0;
+    for (double part : partial)
+        power += part;
+    return power;
 }
 
 void kick(Particles& p, double dt) {
-#if defined(CDEM_LANES_AVX2)
-    if (four_lanes())
-        return kick_avx2(p, dt);
-#endif
-    kick_lanes<lanes::f64x2>(p, dt);
+    over_disk_ranges(p.size(),
+                     [&](std::size_t first, std::size_t end) { kick_range(p, dt, first, end); });
 }
 
 void compute_initial_forces(Model& m) {
@@ -330,7 +546,7 @@ void compute_initial_forces(Model& m) {
         update_contacts(m.contact.list, m.particles, m.bonds);
     }
     clear_forces(m.particles);
-    accumulate_beam_forces(m.bonds, m.particles, m.interface.enabled);
+    accumulate_beam_forces(m.bonds, m.particles, m.interface.enabled, m.beam_gather);
     if (m.interface.enabled)
         accumulate_interface_forces(m.bonds, m.particles, m.interface.law, interface_members(m),
                                     m.step, m.interface.events);

@@ -1,6 +1,12 @@
 // One explicit time step (MODEL.md §4) as a visible list of named stages. Each stage is a free
 // function over the stores, so a test can call any of them alone.
 //
+// Threads (core/parallel.hpp): the per-disk stages (2, 7, 8) split the disks into ranges, the beam
+// loop (4) computes bond responses on blocks of bonds and lets each disk gather its own
+// (core/force_gather.hpp); the other stages are short and stay on one thread. Every disk's values
+// are computed by the same operations in the same order as on one thread, so a run's bytes do not
+// depend on the thread count (tests/test_step.cpp).
+//
 // Velocity Verlet, for translation and rotation alike:
 //   v(t+½) = v(t) + ½ Δt a(t);  x(t+1) = x(t) + Δt v(t+½);  forces at x(t+1);  v(t+1) = v(t+½) + ½
 //   Δt a(t+1)
@@ -25,13 +31,20 @@ void clear_forces(Particles& p);
 // bits of a loop over bond_response. The per-disk stages (2, 7, 8) and beam_strain_energy run in
 // lanes too, with the same bits as their scalar loops, at the width core/lanes.hpp chooses.
 void accumulate_beam_forces(const Bonds& b, Particles& p, bool skip_interface = false);
+// The same on parallel::threads() threads (core/parallel.hpp), in two passes over `gather`'s
+// arrays (core/force_gather.hpp): bitwise the forces of the one-thread loop above, which it is
+// when one thread is asked for or the store is too small to share.
+void accumulate_beam_forces(const Bonds& b, Particles& p, bool skip_interface,
+                            BeamForceGather& gather);
 // Stage 5.
 void apply_point_loads(const std::vector<PointLoad>& loads, Particles& p);
 // Stage 6: reaction of each set = −(sum of internal and external forces on its members), read
 // before damping so that it is the force the support applies to the specimen.
 void measure_reactions(std::vector<BoundarySet>& sets, const Particles& p);
 // Stage 7: Cundall local damping F −= α |F| sign(v) per free DOF, then global viscous F −= c m v.
-// Returns the power the damping forces take out, −Σ f_d · v ≥ 0 [W], for the energy balance.
+// Returns the power the damping forces take out, −Σ f_d · v ≥ 0 [W], for the energy balance,
+// summed over fixed chunks of disks and then over the chunks, in an order no thread count
+// changes.
 double apply_damping(Particles& p, const Damping& d);
 // Stage 8: second half kick of the free DOFs.
 void kick(Particles& p, double dt);
@@ -53,7 +66,7 @@ inline void step(Model& m) {
         update_contacts(m.contact.list, m.particles, m.bonds);
     }
     clear_forces(m.particles);
-    accumulate_beam_forces(m.bonds, m.particles, m.interface.enabled);
+    accumulate_beam_forces(m.bonds, m.particles, m.interface.enabled, m.beam_gather);
     if (m.interface.enabled)
         accumulate_interface_forces(m.bonds, m.particles, m.interface.law, interface_members(m),
                                     m.step + 1, m.interface.events);

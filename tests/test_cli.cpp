@@ -232,6 +232,29 @@ TEST_F(Cli, PackIsDeterministicAndTheSeedChangesIt) {
     EXPECT_NE(a, c);
 }
 
+// Threads inside a run (core/parallel.hpp) change no byte of its output: a failure run of the
+// single fibre on a lattice of 4 576 disks, large enough for every threaded stage to split its
+// loop, with contacts, interface bonds and RDEF failures (62 disks fail, then the load drops), once
+// on one thread and once on two.
+TEST_F(Cli, RunWritesTheSameBytesOnAnyThreadCount) {
+    const std::string config =
+        std::string(CDEM_SOURCE_DIR) + "/configs/cases/single_fibre.toml" +
+        " --set specimen.kind=triangular_lattice --set specimen.columns=72" +
+        " --set specimen.rows=64 --set specimen.disk_radius=5e-6 --set fibres.radius=14" +
+        " --set loading.steps=1500";
+    auto bytes = [&](int threads) {
+        const fs::path out = dir_ / ("threads_" + std::to_string(threads) + ".h5");
+        const auto r = run("run " + config + " -o " + out.string() + " --quiet --threads " +
+                           std::to_string(threads));
+        EXPECT_EQ(r.status, 0) << r.output;
+        std::ifstream in(out, std::ios::binary);
+        return std::string(std::istreambuf_iterator<char>(in), {});
+    };
+    const std::string one = bytes(1), two = bytes(2);
+    EXPECT_FALSE(one.empty());
+    EXPECT_TRUE(one == two) << "the run file differs between 1 and 2 threads";
+}
+
 TEST_F(Cli, RunStartsFromAPackingFile) {
     const auto cfg = file("pack.toml", "");
     const fs::path packing = dir_ / "packing.h5";

@@ -9,6 +9,8 @@
 #include "core/lanes.hpp"
 #include "core/lattice.hpp"
 #include "core/model.hpp"
+#include "core/parallel.hpp"
+#include "core/state_hash.hpp"
 #include "core/step.hpp"
 #include "tests/test_seed.hpp"
 
@@ -350,6 +352,145 @@ TEST(StepLanes, KicksDriftAndDampingAreTheScalarLoopsBitForBit) {
             EXPECT_TRUE(same_bits({power}, {reference}))
                 << width << " lanes: " << power << " vs " << reference;
         }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Threads inside the step (core/parallel.hpp, core/force_gather.hpp): the same bits at any count
+
+// Asks for a thread count for one scope.
+struct Threads {
+    explicit Threads(int n) { cdem::parallel::set_threads(n); }
+    ~Threads() { cdem::parallel::set_threads(1); }
+    Threads(const Threads&) = delete;
+    Threads& operator=(const Threads&) = delete;
+};
+
+// A perturbed lattice large enough for the stages to use threads (thousands of bonds per thread),
+// its bonds in random order so that a disk's bonds lie anywhere in the store, as in a packing
+// (whose disks are in no spatial order), with broken and interface bonds and a bond count that is
+// not a multiple of the block.
+cdem::Model shuffled_lattice(Random& rng, std::int64_t columns, std::int64_t rows) {
+    cdem::Model m;
+    m.particles = cdem::triangular_lattice({columns, rows, 1e-3, 2500.0, 1e-3});
+    std::vector<cdem::Pair> pairs = cdem::close_pairs(m.particles, 1e-9);
+    for (std::size_t k = pairs.size() - 1; k > 0; --k) {
+        const auto pick = std::min(
+            k, static_cast<std::size_t>(rng.uniform(0.0, 1.0) * static_cast<double>(k + 1)));
+        std::swap(pairs[k], pairs[pick]);
+    }
+    pairs.pop_back(); // an odd count
+    cdem::add_beams(m.particles, pairs, {370e9, 0.8}, m.bonds);
+    Particles& p = m.particles;
+    for (std::size_t k = 0; k < p.size(); ++k) {
+        const double r = p.radius[k];
+        p.x[k] += rng.uniform(-1e-3, 1e-3) * r;
+        p.y[k] += rng.uniform(-1e-3, 1e-3) * r;
+        p.phi[k] += rng.uniform(-1e-3, 1e-3);
+        p.vx[k] = rng.uniform(-1.0, 1.0);
+        p.vy[k] = rng.uniform(-1.0, 1.0);
+        p.omega[k] = rng.uniform(-1e3, 1e3);
+        p.held[k] = k % 17 == 0 ? dof::x | dof::y : 0;
+    }
+    for (std::size_t k = 0; k < m.bonds.size(); ++k) {
+        if (k % 13 == 0)
+            m.bonds.state[k] = cdem::BondState::broken;
+        if (k % 5 == 1) {
+            m.bonds.family[k] = cdem::BondFamily::interface;
+            m.bonds.damage[k] = rng.uniform(0.0, 0.5);
+        }
+    }
+    m.dt = cdem::stable_time_step(p, m.bonds, 0.1);
+    m.damping = {0.7, 3.0};
+    return m;
+}
+
+// Both passes of the threaded beam loop give the one-thread scatter's forces bit for bit, added to
+// forces the disks already hold (−0 among them), at several thread counts, both lane widths, with
+// and without the interface family.
+TEST(StepThreads, BeamForcesAreTheOneThreadLoopsBitForBit) {
+    Random rng(cdem::test::test_seed(20261221));
+    cdem::Model m = shuffled_lattice(rng, 60, 50);
+    ASSERT_GT(m.bonds.size(), 8000u);
+    Particles& start = m.particles;
+    for (std::size_t k = 0; k < start.size(); ++k) {
+        start.fx[k] = k % 3 == 0 ? -0.0 : rng.uniform(-1.0, 1.0);
+        start.fy[k] = rng.uniform(-1.0, 1.0);
+        start.torque[k] = k % 4 == 0 ? -0.0 : rng.uniform(-1e-3, 1e-3);
+    }
+    for (const int width : lane_widths())
+        for (const bool skip_interface : {false, true}) {
+            const LaneWidth use(width);
+            Particles one = start;
+            cdem::accumulate_beam_forces(m.bonds, one, skip_interface);
+            for (const int count : {2, 3, 4, 7}) {
+                const Threads threads(count);
+                Particles many = start;
+                cdem::accumulate_beam_forces(m.bonds, many, skip_interface, m.beam_gather);
+                ASSERT_EQ(m.beam_gather.built_for_bonds, m.bonds.size());
+                EXPECT_TRUE(same_bits(one.fx, many.fx)) << count << " threads, " << width;
+                EXPECT_TRUE(same_bits(one.fy, many.fy)) << count << " threads, " << width;
+                EXPECT_TRUE(same_bits(one.torque, many.torque)) << count << " threads, " << width;
+            }
+        }
+}
+
+// Whole damped steps: the state and the damping work are the same bytes at 1, 2 and 3 threads
+// (the per-disk stages take ranges of disks, the beam loop gathers, the damping power is summed
+// over fixed chunks). The run really moves and damps, so a stage that raced would show.
+TEST(StepThreads, StepsAreTheSameBytesAtAnyThreadCount) {
+    const std::uint64_t seed = cdem::test::test_seed(20261222);
+    std::vector<std::uint64_t> hashes, work;
+    for (const int count : {1, 2, 3}) {
+        Random rng(seed);
+        cdem::Model m = shuffled_lattice(rng, 110, 90); // 9 855 disks: ranges of 4096 and more
+        const Threads threads(count);
+        cdem::compute_initial_forces(m);
+        for (int n = 0; n < 40; ++n)
+            cdem::step(m);
+        EXPECT_GT(m.damping_work, 0.0);
+        hashes.push_back(cdem::state_hash(m));
+        work.push_back(std::bit_cast<std::uint64_t>(m.damping_work));
+    }
+    EXPECT_EQ(hashes[0], hashes[1]);
+    EXPECT_EQ(hashes[0], hashes[2]);
+    EXPECT_EQ(work[0], work[1]);
+    EXPECT_EQ(work[0], work[2]);
+}
+
+// The damping power's order: chunks of 4096 disks, each summed in disk order, then the chunks in
+// order (core/step.hpp) — the one order used at every thread count.
+TEST(StepThreads, DampingPowerIsSummedOverFixedChunks) {
+    Random rng(cdem::test::test_seed(20261223));
+    Particles before = random_particles(rng, 10001);
+    for (std::size_t k = 0; k < before.size(); ++k)
+        before.vx[k] *= std::exp(rng.uniform(-10.0, 10.0));
+    const cdem::Damping d{0.7, 2.5};
+    const std::size_t chunk = 4096;
+    Particles q = before;
+    double reference = 0.0;
+    for (std::size_t first = 0; first < q.size(); first += chunk) {
+        double sum = 0.0;
+        for (std::size_t k = first; k < std::min(q.size(), first + chunk); ++k) {
+            const double sign_x = static_cast<double>((q.vx[k] > 0.0) - (q.vx[k] < 0.0));
+            const double sign_y = static_cast<double>((q.vy[k] > 0.0) - (q.vy[k] < 0.0));
+            const double sign_z = static_cast<double>((q.omega[k] > 0.0) - (q.omega[k] < 0.0));
+            auto free = [&](std::uint8_t bit) { return (q.held[k] & bit) ? 0.0 : 1.0; };
+            const double fx = free(dof::x) * (-d.local * std::abs(q.fx[k]) * sign_x -
+                                              d.viscous * q.mass[k] * q.vx[k]);
+            const double fy = free(dof::y) * (-d.local * std::abs(q.fy[k]) * sign_y -
+                                              d.viscous * q.mass[k] * q.vy[k]);
+            const double mz = free(dof::rotation) * (-d.local * std::abs(q.torque[k]) * sign_z -
+                                                     d.viscous * q.inertia[k] * q.omega[k]);
+            sum -= fx * q.vx[k] + fy * q.vy[k] + mz * q.omega[k];
+        }
+        reference += sum;
+    }
+    for (const int count : {1, 2, 3}) {
+        const Threads threads(count);
+        Particles p = before;
+        const double power = cdem::apply_damping(p, d);
+        EXPECT_TRUE(same_bits({power}, {reference})) << count << " threads";
+    }
 }
 
 // ---------------------------------------------------------------------------------------------
