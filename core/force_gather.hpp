@@ -25,8 +25,13 @@ struct BeamForceGather {
     std::vector<std::uint32_t> incidence;
     std::size_t built_for_bonds = 0, built_for_disks = 0;
     // Per bond, the last pass's response: force on disk i (on j the opposite) and the two
-    // torques; carries = 0 for a bond that adds nothing (broken, or left to the interface loop).
-    std::vector<double> fx, fy, torque_i, torque_j;
+    // torques, together, since a disk reads all of one bond's at once and its bonds lie anywhere
+    // in the store (32 B: half a cache line, never two); carries = 0 for a bond that adds nothing
+    // (broken, or left to the interface loop).
+    struct alignas(32) Response {
+        double fx, fy, torque_i, torque_j;
+    };
+    std::vector<Response> response;
     std::vector<std::uint8_t> carries;
 };
 

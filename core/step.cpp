@@ -168,10 +168,7 @@ void bond_responses_lanes(const Bonds& b, const Particles& p, bool skip_interfac
     for (; k + w <= end; k += w) {
         beam_block<false>(b, p, k, r);
         for (std::size_t q = 0; q < w; ++q) {
-            g.fx[k + q] = r.fx[q];
-            g.fy[k + q] = r.fy[q];
-            g.torque_i[k + q] = r.torque_i[q];
-            g.torque_j[k + q] = r.torque_j[q];
+            g.response[k + q] = {r.fx[q], r.fy[q], r.torque_i[q], r.torque_j[q]};
             g.carries[k + q] = carries_force(b, k + q, skip_interface);
         }
     }
@@ -180,10 +177,7 @@ void bond_responses_lanes(const Bonds& b, const Particles& p, bool skip_interfac
         if (!g.carries[k])
             continue;
         const BeamResponse rk = bond_response(b, p, k);
-        g.fx[k] = rk.fx;
-        g.fy[k] = rk.fy;
-        g.torque_i[k] = rk.torque_i;
-        g.torque_j[k] = rk.torque_j;
+        g.response[k] = {rk.fx, rk.fy, rk.torque_i, rk.torque_j};
     }
 }
 
@@ -200,14 +194,15 @@ void gather_bond_responses(const BeamForceGather& g, Particles& p, std::size_t f
             const std::size_t k = g.incidence[e] >> 1;
             if (!g.carries[k])
                 continue;
+            const BeamForceGather::Response& r = g.response[k];
             if (g.incidence[e] & 1u) {
-                fx -= g.fx[k];
-                fy -= g.fy[k];
-                torque += g.torque_j[k];
+                fx -= r.fx;
+                fy -= r.fy;
+                torque += r.torque_j;
             } else {
-                fx += g.fx[k];
-                fy += g.fy[k];
-                torque += g.torque_i[k];
+                fx += r.fx;
+                fy += r.fy;
+                torque += r.torque_i;
             }
         }
         p.fx[d] = fx;
@@ -236,10 +231,7 @@ void build_gather(const Bonds& b, std::size_t disks, BeamForceGather& g) {
         g.incidence[static_cast<std::size_t>(fill[static_cast<std::size_t>(b.i[k])]++)] = code;
         g.incidence[static_cast<std::size_t>(fill[static_cast<std::size_t>(b.j[k])]++)] = code + 1u;
     }
-    g.fx.resize(n);
-    g.fy.resize(n);
-    g.torque_i.resize(n);
-    g.torque_j.resize(n);
+    g.response.resize(n);
     g.carries.resize(n);
     g.built_for_bonds = n;
     g.built_for_disks = disks;
