@@ -278,11 +278,14 @@ std::vector<Key> declare_keys(RunSettings& s) {
                "the specimen fails (RDEF, DDZM, contact; MODEL.md §7) or loading.strain is reached",
                {"elastic", "failure"}),
         choice("loading.solver", &s.loading.solver, "dynamic",
-               "dynamic: explicit damped dynamics through the loading and relaxation (the "
-               "solver of failure runs); static: the elastic equilibrium at the final strain, "
+               "dynamic: the explicit solver, damped dynamics through the loading and relaxation "
+               "(elastic and failure runs); static: the elastic equilibrium at the final strain, "
                "solved directly (sparse LDL^T and modified Newton to loading.relax_tolerance), "
-               "what calibration uses (MODEL.md §5)",
-               {"dynamic", "static"}),
+               "what calibration uses (MODEL.md §5; elastic runs); quasi-static: failure runs of "
+               "case.kind tension or bending as a sequence of linear solves, one per failure "
+               "event, the load factor of the next matrix failure or interface tooth explicit "
+               "(no inertia, no contact; core/quasi_static.hpp)",
+               {"dynamic", "static", "quasi-static"}),
         number("loading.strain", &s.loading.strain, 1e-4, "1",
                "nominal strain imposed on the right edge at the end of the loading",
                open_closed(0.0, 0.1)),

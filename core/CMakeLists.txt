@@ -5,6 +5,7 @@ add_library(cdem_core
   lattice.cpp
   mesoscale.cpp
   fracture.cpp
+  quasi_static.cpp
   geometry.cpp
   hole_concentration.cpp
   interface.cpp

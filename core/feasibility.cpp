@@ -2,6 +2,7 @@
 
 #include "geometry.hpp"
 #include "packing.hpp"
+#include "quasi_static.hpp"
 
 #include <unistd.h>
 
@@ -98,6 +99,11 @@ void check_fibres(const RunSettings& s, const Box& box, std::vector<std::string>
     }
 }
 
+void check_solver(const RunSettings& s, std::vector<std::string>& out) {
+    if (std::string why = quasi_static_refusal(s); !why.empty())
+        out.push_back(std::move(why));
+}
+
 } // namespace
 
 std::int64_t expected_disks(const RunSettings& s) {
@@ -130,6 +136,7 @@ Box expected_box(const RunSettings& s) {
 
 std::vector<std::string> infeasible_requests(const RunSettings& s) {
     std::vector<std::string> out;
+    check_solver(s, out);
     if (s.specimen.kind == "file")
         return out; // the packing file decides; it is checked when read
     if (packed(s))

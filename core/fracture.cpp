@@ -4,6 +4,7 @@
 #include "contact.hpp"
 #include "interface.hpp"
 #include "mesoscale.hpp"
+#include "quasi_static.hpp"
 #include "rdef.hpp"
 #include "state_check.hpp"
 #include "step.hpp"
@@ -35,29 +36,6 @@ namespace {
 
 constexpr double not_yet = std::numeric_limits<double>::quiet_NaN();
 enum SetId : std::size_t { left = 0, right = 1 };
-
-// MODEL.md §7's interface in beam units. The law compares the beam's axial stress N/S with σ_c
-// and books energy per beam section S; a bond of macro stiffness E_int over a tributary area A_b
-// and length L0 has E_μ S = E_int A_b, so tractions and energies per unit area scale by
-// λ = E_μ/E_int, with E_int = 2 E_m E_f/(E_m + E_f) of the macro moduli (two half-beams in
-// series) and E_μ that of the interface beams.
-InterfaceLaw interface_law_in_beam_units(const RunSettings& s, const Bonds& b) {
-    const double em = s.matrix.youngs_modulus, ef = s.fibre.youngs_modulus;
-    const double macro = 2.0 * em * ef / (em + ef);
-    double micro = 0.0;
-    for (std::size_t k = 0; k < b.size(); ++k)
-        if (b.family[k] == BondFamily::interface) {
-            micro = b.modulus[k];
-            break;
-        }
-    const double lambda = micro / macro;
-    const auto softening = softening_from_name(s.interface.softening);
-    if (!softening)
-        throw std::invalid_argument("interface.softening = \"" + s.interface.softening +
-                                    "\": accepted exponential, bilinear");
-    return {s.interface.strength * lambda, s.interface.fracture_energy * lambda,
-            s.interface.mode_mixity, *softening, s.interface.break_damage};
-}
 
 // Kinetic energy of the free DOFs: the prescribed ones are driven by the boundary motion, whose
 // inertia the measured reactions (internal forces only) do not include, so their kinetic energy
@@ -123,6 +101,31 @@ void add_contact_stresses(ParticleStresses& s, const Particles& p, const Contact
     }
 }
 
+} // namespace
+
+// MODEL.md §7's interface in beam units (fracture.hpp). The law compares the beam's axial stress
+// N/S with σ_c and books energy per beam section S; a bond of macro stiffness E_int over a
+// tributary area A_b and length L0 has E_μ S = E_int A_b, so tractions and energies per unit area
+// scale by λ = E_μ/E_int, with E_int = 2 E_m E_f/(E_m + E_f) of the macro moduli (two half-beams in
+// series) and E_μ that of the interface beams.
+InterfaceLaw interface_law_in_beam_units(const RunSettings& s, const Bonds& b) {
+    const double em = s.matrix.youngs_modulus, ef = s.fibre.youngs_modulus;
+    const double macro = 2.0 * em * ef / (em + ef);
+    double micro = 0.0;
+    for (std::size_t k = 0; k < b.size(); ++k)
+        if (b.family[k] == BondFamily::interface) {
+            micro = b.modulus[k];
+            break;
+        }
+    const double lambda = micro / macro;
+    const auto softening = softening_from_name(s.interface.softening);
+    if (!softening)
+        throw std::invalid_argument("interface.softening = \"" + s.interface.softening +
+                                    "\": accepted exponential, bilinear");
+    return {s.interface.strength * lambda, s.interface.fracture_energy * lambda,
+            s.interface.mode_mixity, *softening, s.interface.break_damage};
+}
+
 // The crack pattern of the run and the main crack's scalars in the report. The load axis is
 // the axis of the tensile stress that opens the cracks: x in tension and in bending (the beam's
 // fibre stress), y under the indenter. Initiation sites are placed on the fibres, or else on
@@ -169,8 +172,6 @@ void describe_cracks(FractureResult& out, const RunSettings& s, const Model& m, 
         r.initiation_distance = c.initiation_distance;
     }
 }
-
-} // namespace
 
 LoadCase load_case(const std::string& kind) {
     if (kind == "tension")
@@ -233,7 +234,47 @@ Model build_tool_model(const RunSettings& s, Specimen specimen) {
     return m;
 }
 
+void finish_report(FractureResult& out, const Model& m, std::int64_t interface_bonds,
+                   std::int64_t broken_interface_at_peak) {
+    FractureReport& r = out.report;
+    const FractureSample& last = out.curve.back();
+    const double dissipated =
+        last.damping_work + last.fracture_energy + last.interface_energy + last.contact_work;
+    r.energy_balance_error =
+        last.external_work > 0.0
+            ? std::abs(last.external_work - (last.elastic + last.kinetic + dissipated)) /
+                  last.external_work
+            : 0.0;
+    r.fracture_energy = last.fracture_energy;
+    r.interface_energy = last.interface_energy;
+    r.main_dissipation = r.interface_energy > r.fracture_energy ? "debonding" : "matrix_failure";
+    for (std::size_t k = 0; k < m.bonds.size(); ++k) {
+        if (m.bonds.state[k] != BondState::broken)
+            continue;
+        switch (m.bonds.family[k]) {
+        case BondFamily::matrix:
+            ++r.broken_matrix_bonds;
+            break;
+        case BondFamily::interface:
+            ++r.broken_interface_bonds;
+            break;
+        case BondFamily::fibre:
+            ++r.broken_fibre_bonds;
+            break;
+        }
+    }
+    r.failed_disks = std::count(out.failed.begin(), out.failed.end(), std::uint8_t{1});
+    r.debonded_fraction_at_peak =
+        interface_bonds > 0
+            ? static_cast<double>(broken_interface_at_peak) / static_cast<double>(interface_bonds)
+            : 0.0;
+    r.steps = m.step;
+    r.contact_builds = m.contact.list.builds;
+}
+
 FractureResult run_to_failure(const RunSettings& s, Specimen specimen, const Progress& progress) {
+    if (s.loading.solver == "quasi-static")
+        return run_quasi_static(s, std::move(specimen), progress);
     FractureResult out;
     const LoadCase kind = load_case(s.test_case.kind);
     const std::vector<Circle> holes = specimen.holes, fibres = specimen.fibres.fibres;
@@ -475,39 +516,7 @@ FractureResult run_to_failure(const RunSettings& s, Specimen specimen, const Pro
     if (progress)
         progress(total, total);
 
-    const FractureSample& last = out.curve.back();
-    const double dissipated =
-        last.damping_work + last.fracture_energy + last.interface_energy + last.contact_work;
-    r.energy_balance_error =
-        last.external_work > 0.0
-            ? std::abs(last.external_work - (last.elastic + last.kinetic + dissipated)) /
-                  last.external_work
-            : 0.0;
-    r.fracture_energy = last.fracture_energy;
-    r.interface_energy = last.interface_energy;
-    r.main_dissipation = r.interface_energy > r.fracture_energy ? "debonding" : "matrix_failure";
-    for (std::size_t k = 0; k < m.bonds.size(); ++k) {
-        if (m.bonds.state[k] != BondState::broken)
-            continue;
-        switch (m.bonds.family[k]) {
-        case BondFamily::matrix:
-            ++r.broken_matrix_bonds;
-            break;
-        case BondFamily::interface:
-            ++r.broken_interface_bonds;
-            break;
-        case BondFamily::fibre:
-            ++r.broken_fibre_bonds;
-            break;
-        }
-    }
-    r.failed_disks = std::count(out.failed.begin(), out.failed.end(), std::uint8_t{1});
-    r.debonded_fraction_at_peak =
-        interface_bonds > 0
-            ? static_cast<double>(broken_interface_at_peak) / static_cast<double>(interface_bonds)
-            : 0.0;
-    r.steps = m.step;
-    r.contact_builds = m.contact.list.builds;
+    finish_report(out, m, interface_bonds, broken_interface_at_peak);
     describe_cracks(out, s, m, kind, holes, fibres);
     captures.push_back(capture("final"));
     // The snapshots' stresses: the bonds' rest state is constant, their state and damage are

@@ -14,6 +14,7 @@
 #pragma once
 
 #include "crack.hpp"
+#include "interface.hpp"
 #include "mesoscale.hpp"
 #include "settings.hpp"
 #include "specimen.hpp"
@@ -129,8 +130,25 @@ LoadCase load_case(const std::string& kind);
 // fixed, so the external work is the loading tool's RigidTool::work.
 Model build_tool_model(const RunSettings& s, Specimen specimen);
 
-// Pure in (settings, specimen): same inputs, same bytes.
+// Pure in (settings, specimen): same inputs, same bytes. loading.solver = "quasi-static" runs
+// the sequentially linear solver of core/quasi_static.hpp instead of the explicit dynamics
+// ("dynamic", the default; "static" is an elastic-protocol solver and runs the explicit one here).
 FractureResult run_to_failure(const RunSettings& s, Specimen specimen,
                               const Progress& progress = {});
+
+// Shared by the explicit and the quasi-static runs (core/quasi_static.cpp):
+// MODEL.md §7's interface law in beam units: tractions and energies per unit area scaled by
+// λ = E_μ/E_int, E_int = 2 E_m E_f/(E_m + E_f) of the macro moduli and E_μ that of the interface
+// beams (throws std::invalid_argument for an unknown interface.softening).
+InterfaceLaw interface_law_in_beam_units(const RunSettings& s, const Bonds& b);
+// The crack pattern of the final state `m` (out.failure_steps and out.events filled) and the main
+// crack's scalars in out.report.
+void describe_cracks(FractureResult& out, const RunSettings& s, const Model& m, LoadCase kind,
+                     const std::vector<Circle>& holes, const std::vector<Circle>& fibres);
+// The report's totals from the last curve sample and the final bond states: energy balance,
+// energies per mechanism, broken bonds per family, failed disks, debonded fraction at the peak,
+// steps and contact builds.
+void finish_report(FractureResult& out, const Model& m, std::int64_t interface_bonds,
+                   std::int64_t broken_interface_at_peak);
 
 } // namespace cdem

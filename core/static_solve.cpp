@@ -14,9 +14,6 @@ namespace cdem {
 
 namespace {
 
-constexpr std::int64_t dofs_per_disk = 3; // x, y, rotation
-constexpr std::array<std::uint8_t, 3> dof_bit{dof::x, dof::y, dof::rotation};
-
 using Triplets = std::vector<Eigen::Triplet<double>>;
 
 } // namespace
@@ -47,9 +44,6 @@ Eigen::Matrix<double, 6, 6> beam_tangent_stiffness(const Bonds& b, std::size_t k
     return rotate.transpose() * local * rotate;
 }
 
-namespace {
-
-// Free-DOF index of every (disk, component), −1 where held.
 std::vector<std::int64_t> number_free_dofs(const Particles& p, std::int64_t& count) {
     std::vector<std::int64_t> index(p.size() * dofs_per_disk, -1);
     count = 0;
@@ -59,6 +53,18 @@ std::vector<std::int64_t> number_free_dofs(const Particles& p, std::int64_t& cou
                 index[d * dofs_per_disk + c] = count++;
     return index;
 }
+
+std::array<std::int64_t, 6> element_dofs(const Bonds& b, std::size_t k,
+                                         const std::vector<std::int64_t>& index) {
+    std::array<std::int64_t, 6> out{};
+    const std::array<std::size_t, 2> disk{static_cast<std::size_t>(b.i[k]),
+                                          static_cast<std::size_t>(b.j[k])};
+    for (std::size_t r = 0; r < 6; ++r)
+        out[r] = index[disk[r / 3] * dofs_per_disk + r % 3];
+    return out;
+}
+
+namespace {
 
 double residual_component(const Particles& p, std::size_t disk, std::size_t c) {
     return c == 0 ? p.fx[disk] : c == 1 ? p.fy[disk] : p.torque[disk];
@@ -92,17 +98,13 @@ StaticReport solve_static(Model& m, const BoundarySet& reference_set, double tol
         if (m.bonds.state[k] != BondState::intact)
             continue;
         const auto K = beam_tangent_stiffness(m.bonds, k);
-        const std::array<std::size_t, 2> disk{static_cast<std::size_t>(m.bonds.i[k]),
-                                              static_cast<std::size_t>(m.bonds.j[k])};
+        const auto dofs = element_dofs(m.bonds, k, index);
         for (int r = 0; r < 6; ++r) {
-            const auto row = index[disk[r / 3] * dofs_per_disk + r % 3];
-            if (row < 0)
+            if (dofs[r] < 0)
                 continue;
-            for (int c = 0; c < 6; ++c) {
-                const auto col = index[disk[c / 3] * dofs_per_disk + c % 3];
-                if (col >= 0 && K(r, c) != 0.0)
-                    entries.emplace_back(row, col, K(r, c));
-            }
+            for (int c = 0; c < 6; ++c)
+                if (dofs[c] >= 0 && K(r, c) != 0.0)
+                    entries.emplace_back(dofs[r], dofs[c], K(r, c));
         }
     }
     Eigen::SparseMatrix<double> K(n, n);

@@ -9,14 +9,27 @@
 
 #include <Eigen/Core>
 
+#include <array>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace cdem {
 
 // Tangent stiffness of beam k at its rest state in the global (x, y, rotation) coordinates of
 // disks i then j: the Euler–Bernoulli frame element, the linearisation of MODEL.md §3's energy.
 Eigen::Matrix<double, 6, 6> beam_tangent_stiffness(const Bonds& b, std::size_t k);
+
+// Three DOFs per disk, in this order: x, y, rotation.
+inline constexpr std::size_t dofs_per_disk = 3;
+inline constexpr std::array<std::uint8_t, 3> dof_bit{dof::x, dof::y, dof::rotation};
+
+// Free-DOF index of every (disk, component) in disk order, −1 where held; `count` = free DOFs.
+std::vector<std::int64_t> number_free_dofs(const Particles& p, std::int64_t& count);
+// The free-DOF indices of the six DOFs of beam k (disk i's x, y, rotation, then disk j's), −1
+// where held: where beam_tangent_stiffness's rows and columns go.
+std::array<std::int64_t, 6> element_dofs(const Bonds& b, std::size_t k,
+                                         const std::vector<std::int64_t>& index);
 
 struct StaticReport {
     std::int64_t dofs;       // free degrees of freedom solved for

@@ -1,0 +1,189 @@
+// The quasi-static event-driven solver of failure runs (loading.solver = "quasi-static"): a
+// sequentially linear analysis of the bonded network. Before a failure the beam network is linear
+// elastic at small strain (MODEL.md §3 linearised, core/static_solve.hpp), so the response to the
+// imposed boundary displacement is λ times the unit solution u₁ of one linear solve, and every
+// quantity a failure criterion reads is linear (or positively homogeneous) in λ:
+//   - matrix disks (RDEF, MODEL.md §7): σ_h,d(λ) = λ σ_h,d(u₁), so disk d reaches σ_f^μ at
+//     λ_d = σ_f^μ / σ_h,d(u₁) when σ_h,d(u₁) > 0;
+//   - interface bonds (DDZM, MODEL.md §7): δ_eq(λ) = λ δ_eq(u₁), so a bond reaches the opening c
+//     of its current tooth at λ = c / δ_eq(u₁).
+// The run is a sequence of rounds. In each, the next event is the smallest λ over those
+// candidates; the imposed displacement is raised to it (never lowered: displacement control),
+// and on that one solution every matrix disk with λ_d ≤ λ fails (all its bonds break) and every
+// interface bond with its threshold ≤ λ takes its next tooth — all judged on the same solution,
+// as RDEF judges all disks on one snapshot (MODEL.md §7). The stiffness is updated and the
+// network re-solved at the same displacement; disks overloaded on the new solution fail in the
+// next round at that same λ (an avalanche), until none is: then the load rises again.
+//
+// Interface damage as a saw-tooth (after Rots, Invernizzi, Belletti & Hendriks 2008): the DDZM
+// envelope t(κ) of core/interface.hpp is replaced by `teeth` secant stiffnesses (1 − D_k) k_0.
+// Tooth k peaks on the envelope at κ_k, where the envelope has fallen by k equal traction steps
+// from σ_c towards t(κ_b) (κ_0 = δ_0: the first tooth peaks at σ_c exactly, so the onset load is
+// the envelope's), and there its damage jumps to D_{k+1} = D(κ_{k+1}); the jump after the last
+// tooth breaks the bond. A jump at fixed opening releases ½ k_0 κ_k² (D_{k+1} − D_k), a left
+// Riemann sum of the envelope's ∫ ½ k_0 κ² dD, short of G_c; as Rots et al. do, the envelope is
+// stretched (its G_c raised) until the teeth dissipate exactly G_c, so a bond opened in mode I
+// dissipates G_c S at any tooth count (tests/test_quasi_static.cpp); more teeth bring the
+// stretched envelope closer to the original. The onset δ_0 is also recorded as an event.
+//
+// Energies: W_ext = ∫ F du over the load rises (exact: F is linear in u between events; a drop
+// at fixed displacement does no work), U = ½ uᵀK u, kinetic and damping terms 0. What a round's
+// stiffness changes release is the drop of U at fixed displacement, booked as fracture energy
+// (matrix) and debonding (interface) in proportion to what the failed bonds and damaged bonds
+// held on the solution before the change; so W_ext = U + D_fracture + D_interface to round-off.
+//
+// What the quasi-static model leaves out, against the explicit solver (loading.solver =
+// "dynamic"): inertia (no dynamic overshoot, stress waves or kinetic energy: a crack that runs
+// dynamically may run further, or branch, in the explicit run); contact (broken bonds leave
+// crack faces that never touch, and tools are replaced by imposed displacements of the disks
+// they touch: bending's rollers become the loading disk pushed down, held in x as the explicit
+// run's anchor, and the two support disks held in y); geometric nonlinearity (stresses from the
+// reference configuration). The particle volumes V_i are those of the reference configuration.
+// Indentation, whose moving contact changes the set of loaded disks as it goes, is refused
+// (feasibility, before any work).
+//
+// Floating parts: a failed disk loses all its bonds, and a crack can cut a cluster loose. Disks
+// of a cluster (union–find over the intact bonds) with no held DOF carry no load; each of their
+// DOFs gets a spring to the reference as stiff as that DOF's diagonal in the intact network, so
+// the matrix stays positive definite and their unit displacement is zero, exactly (nothing loads
+// them); their positions in the output stay where they were when they came loose. A part held
+// in only some directions (the pulled half of a broken tension specimen is held in x only) keeps
+// a mechanism; a spring of 1e-12 of each DOF's intact diagonal on every free DOF removes it,
+// changing displacements and stresses by about 1e-12 relative. A factorisation or solve that
+// still fails throws std::runtime_error saying what happened, which a study records as a failed
+// realisation.
+#pragma once
+
+#include "fracture.hpp"
+#include "interface.hpp"
+
+#include <Eigen/Core>
+#include <Eigen/Sparse>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace cdem {
+
+// The saw-tooth of one interface bond: tooth k (0 ≤ k < n) has damage damage[k] (damage[0] = 0)
+// and holds until δ_eq reaches jump_opening[k] (jump_opening[0] = δ_0); the jump after the last
+// tooth breaks the bond.
+struct SawTooth {
+    std::vector<double> damage;       // D_k [-]
+    std::vector<double> jump_opening; // c_k [m], non-decreasing
+    double onset;                     // δ_0 [m]: onset event (no stiffness change)
+};
+// The teeth of `law` for a bond of k_0 = E_int/L0 (see the top): `teeth` ≥ 2; throws
+// std::invalid_argument if so few teeth cannot dissipate G_c.
+SawTooth saw_tooth(const InterfaceLaw& law, double k0, int teeth);
+// Energy per unit area the saw-tooth dissipates when opened monotonically in mode I to its
+// break: Σ ½ k_0 c_k² (D_{k+1} − D_k), with D_n = 1 (what the break releases).
+double saw_tooth_dissipation(const SawTooth& t, double k0);
+
+// How the linear systems of the rounds are solved (bench/quasi_static_speed.sh compares them at
+// 10⁴ disks; bench/README.md has the figures):
+// - ldlt: Eigen's SimplicialLDLT, the pattern analysed once (AMD ordering), refactorised every
+//   round;
+// - cg: conjugate gradients with an incomplete Cholesky preconditioner recomputed every round,
+//   warm-started from the previous round's solution (solveWithGuess);
+// - stale_ldlt: conjugate gradients preconditioned by the LDLᵀ factor of an earlier round's
+//   matrix, warm-started. A round changes the stiffness of a few bonds, a low-rank change, so
+//   the stale factor is a nearly exact inverse and a few iterations converge; the factor is
+//   renewed when a solve needs more than `refactor_after` iterations.
+enum class LinearSolver : std::uint8_t { ldlt, cg, stale_ldlt };
+const char* linear_solver_name(LinearSolver s);
+
+// Numerical choices of the solver. They are not config keys: they change how closely the result
+// approximates the envelope or how fast it comes, not the model, and a new key would change the
+// resolved config (hence the hash) of every existing study.
+struct QuasiStaticOptions {
+    LinearSolver solver = LinearSolver::stale_ldlt;
+    int interface_teeth = 20;            // teeth per interface bond
+    double relative_residual = 1e-11;    // iterative solvers: ‖K u − b‖ ≤ this ‖b‖
+    int refactor_after = 40;             // stale_ldlt: iterations before a fresh factorisation
+    int max_iterations = 2000;           // iterative solvers: a solve that needs more throws
+    std::int64_t stop_after_events = -1; // ≥ 0: stop after the round of this many events
+};
+
+// Counts of the linear algebra, for the benchmarks.
+struct QuasiStaticStats {
+    std::int64_t rounds = 0, solves = 0, factorisations = 0, iterations = 0;
+    std::int64_t free_dofs = 0;
+    double seconds_to_initiation = 0.0; // wall time from the start to the first event
+};
+
+// The stiffness of the bonded network over the free DOFs (3 per disk), on a pattern fixed at
+// construction (every bond intact), assembled in bond order with a scale per bond: 1 intact,
+// 1 − D damaged, 0 broken. `grounded[d]` = 0 marks disks of a floating cluster (see the top).
+class NetworkStiffness {
+  public:
+    // The spring on every free DOF, in its intact diagonal, that removes partial mechanisms.
+    static constexpr double mechanism_guard = 1e-12;
+    explicit NetworkStiffness(const Model& m);
+    void assemble(const std::vector<double>& scale, const std::vector<std::uint8_t>& grounded);
+    const Eigen::SparseMatrix<double>& matrix() const { return k_; }
+    // Free-DOF index of every (disk, component), −1 where held (number_free_dofs).
+    const std::vector<std::int64_t>& index() const { return index_; }
+    const Eigen::Matrix<double, 6, 6>& element(std::size_t bond) const { return element_[bond]; }
+    std::int64_t free_dofs() const { return free_; }
+
+  private:
+    std::vector<std::int64_t> index_;
+    std::int64_t free_ = 0;
+    std::vector<Eigen::Matrix<double, 6, 6>> element_;
+    std::vector<std::int32_t> slot_;      // per bond, 36 positions in k_'s values (−1: held)
+    std::vector<std::int32_t> diagonal_;  // per free DOF, its diagonal's position
+    std::vector<double> intact_diagonal_; // per free DOF, its diagonal with every bond intact
+    Eigen::SparseMatrix<double> k_;
+};
+
+// One of the LinearSolver strategies over a matrix of fixed pattern.
+class NetworkSolver {
+  public:
+    NetworkSolver(LinearSolver kind, const QuasiStaticOptions& options);
+    ~NetworkSolver();
+    // The matrix changed (same pattern): what the strategy does with it (factorise or not).
+    void update(const Eigen::SparseMatrix<double>& k);
+    // K u = b, from `guess` for the iterative strategies.
+    Eigen::VectorXd solve(const Eigen::VectorXd& b, const Eigen::VectorXd& guess);
+    const QuasiStaticStats& stats() const { return stats_; }
+
+  private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+    QuasiStaticStats stats_;
+};
+
+// The linear response to a displacement field u (3 per disk: x, y, rotation; prescribed values
+// included) of bonds scaled by `scale`: particle stresses (MODEL.md §6, l from the reference
+// configuration, tension positive, V_i = areas × thickness) and the force every DOF needs from
+// outside, K u.
+struct LinearResponse {
+    ParticleStresses stresses;
+    std::vector<double> external; // 3 per disk [N, N, N m]
+};
+LinearResponse linear_response(const NetworkStiffness& net, const Bonds& b,
+                               const std::vector<double>& scale, const Eigen::VectorXd& u,
+                               const std::vector<double>& areas, double thickness);
+
+// δ_eq = √(δ_n² + β²δ_t²) of bond k under u (MODEL.md §7's openings, linearised): δ_n = ⟨ΔL⟩₊,
+// ΔL = (u_j − u_i)·t̂0, δ_t = (L0/2)|θ_i + θ_j|, θ = φ − (u_j − u_i)·n̂0/L0.
+double linear_opening(const Bonds& b, std::size_t k, const Eigen::VectorXd& u, double beta);
+
+// Why `s` cannot run with loading.solver = "quasi-static" (an elastic protocol, or indentation),
+// naming the keys and what is accepted; empty if it can (or uses another solver). Checked up
+// front with the other infeasible requests (core/feasibility.cpp), and again by the run.
+std::string quasi_static_refusal(const RunSettings& s);
+
+// The run to failure of case.kind tension or bending with the quasi-static solver: the same
+// FractureResult as the explicit run_to_failure (curve, events, report, snapshots, crack
+// pattern, final state), with `step` the round and `time` the pseudo-time λ × loading duration.
+// Throws std::invalid_argument where quasi_static_refusal says why.
+FractureResult run_quasi_static(const RunSettings& s, Specimen specimen,
+                                const Progress& progress = {},
+                                const QuasiStaticOptions& options = {},
+                                QuasiStaticStats* stats = nullptr);
+
+} // namespace cdem
