@@ -17,3 +17,8 @@ target_compile_definitions(cdem_failure_bench PRIVATE CDEM_SOURCE_DIR="${PROJECT
 # cache-resident and memory-sized working sets); its own executable, its counters being its own.
 add_executable(cdem_stream_bench stream_bench.cpp)
 target_link_libraries(cdem_stream_bench PRIVATE cdem_flags benchmark::benchmark)
+# Whole quasi-static failure runs against the explicit ones (quasi_static_speed.cpp, a plain
+# driver: a run is seconds, not a kernel); bench/quasi_static_speed.sh writes its CSV.
+add_executable(cdem_quasi_static_speed quasi_static_speed.cpp)
+target_link_libraries(cdem_quasi_static_speed PRIVATE cdem_config)
+target_compile_definitions(cdem_quasi_static_speed PRIVATE CDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -99,12 +99,12 @@ const char* linear_solver_name(LinearSolver s);
 // approximates the envelope or how fast it comes, not the model, and a new key would change the
 // resolved config (hence the hash) of every existing study.
 struct QuasiStaticOptions {
-    LinearSolver solver = LinearSolver::stale_ldlt;
-    int interface_teeth = 20;            // teeth per interface bond
-    double relative_residual = 1e-11;    // iterative solvers: ‖K u − b‖ ≤ this ‖b‖
-    int refactor_after = 40;             // stale_ldlt: iterations before a fresh factorisation
-    int max_iterations = 2000;           // iterative solvers: a solve that needs more throws
-    std::int64_t stop_after_events = -1; // ≥ 0: stop after the round of this many events
+    LinearSolver solver = LinearSolver::ldlt; // the fastest at 10⁴ disks (bench/README.md)
+    int interface_teeth = 20;                 // teeth per interface bond
+    double relative_residual = 1e-11;         // iterative solvers: ‖K u − b‖ ≤ this ‖b‖
+    int refactor_after = 40;                  // stale_ldlt: iterations before a fresh factorisation
+    int max_iterations = 2000;                // iterative solvers: a solve that needs more throws
+    std::int64_t stop_after_events = -1;      // ≥ 0: stop after the round of this many events
 };
 
 // Counts of the linear algebra, for the benchmarks.

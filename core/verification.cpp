@@ -473,6 +473,57 @@ std::vector<VerificationResult> verify_fibre_competition(const RunSettings& sing
     return out;
 }
 
+std::vector<VerificationResult> verify_quasi_static_agreement(const RunSettings& single_fibre,
+                                                              const RunSettings& plate,
+                                                              std::int64_t realisations) {
+    // The agreement: per case, the mean first-failure load of the quasi-static runs
+    // within 2 % of the explicit runs' on the same seeds, the initiation sites within one mean
+    // diameter in at least 90 % of them; the peak loads' agreement is reported (tolerance 1:
+    // not held to anything, since the explicit peak depends on the loading rate).
+    std::vector<VerificationResult> out;
+    for (const auto& [label, base] :
+         {std::pair<std::string, RunSettings>{"single_fibre", single_fibre}, {"plate", plate}}) {
+        double qs_initiation = 0.0, ex_initiation = 0.0, qs_peak = 0.0, ex_peak = 0.0;
+        std::int64_t same_site = 0;
+        for (std::int64_t k = 0; k < realisations; ++k) {
+            RunSettings s = base;
+            s.packing.seed = base.packing.seed + k;
+            const Specimen specimen = build_specimen(s);
+            s.loading.solver = "quasi-static";
+            const FractureResult q = run_to_failure(s, specimen);
+            s.loading.solver = "dynamic";
+            const FractureResult e = run_to_failure(s, specimen);
+            qs_initiation += q.report.first_matrix_failure_load;
+            ex_initiation += e.report.first_matrix_failure_load;
+            qs_peak += q.report.peak_load;
+            ex_peak += e.report.peak_load;
+            // the first failure's position: where the first matrix failure event was
+            auto first_site = [](const FractureResult& r) {
+                for (const FailureEvent& ev : r.events)
+                    if (ev.kind == FailureEvent::Kind::matrix_failure)
+                        return std::pair{ev.x, ev.y};
+                return std::pair{std::numeric_limits<double>::quiet_NaN(), 0.0};
+            };
+            const auto [qx, qy] = first_site(q);
+            const auto [ex, ey] = first_site(e);
+            const double diameter = 2.0 * mean_radius(specimen.particles);
+            same_site += std::hypot(qx - ex, qy - ey) <= diameter;
+        }
+        const double n = static_cast<double>(realisations);
+        out.push_back(judged("quasi_static_agreement." + label + ".initiation",
+                             "mean first-failure load, quasi-static over explicit [-]",
+                             qs_initiation / ex_initiation, 1.0, 0.02));
+        const double share = static_cast<double>(same_site) / n;
+        out.push_back({"quasi_static_agreement." + label + ".site",
+                       "share of realisations initiating within one diameter [-]", share, 1.0, 0.1,
+                       share >= 0.9});
+        out.push_back(judged("quasi_static_agreement." + label + ".peak",
+                             "mean peak load, quasi-static over explicit [-] (reported)",
+                             qs_peak / ex_peak, 1.0, 1.0));
+    }
+    return out;
+}
+
 std::vector<VerificationCase> verification_cases(const RunSettings& defaults,
                                                  const VerificationOptions& options) {
     auto one = [](VerificationResult (*f)()) {
@@ -553,6 +604,21 @@ std::vector<VerificationCase> verification_cases(const RunSettings& defaults,
              if (!options.cases.count("single_fibre"))
                  return std::vector<VerificationResult>{};
              return verify_fibre_competition(small_case(options.cases.at("single_fibre"), options));
+         }},
+        {"quasi_static_agreement",
+         "quasi-static against explicit failure runs on the same seeds: mean first-failure load "
+         "within 2 %, same initiation site (one mean diameter) in 90 %, peak load reported "
+         "(CI: 4 + 4 realisations, single fibres of 600 disks and plates of 2500; --full: 20 + 20 "
+         "of 10^4)",
+         [options] {
+             if (!options.cases.count("single_fibre") || !options.cases.count("plate_with_hole"))
+                 return std::vector<VerificationResult>{};
+             RunSettings plate = options.cases.at("plate_with_hole");
+             if (!options.full)
+                 plate.packing.disks = 2500;
+             return verify_quasi_static_agreement(
+                 small_case(options.cases.at("single_fibre"), options), plate,
+                 options.full ? 20 : 4);
          }},
         {"kirsch",
          "plate with a hole (a/W = 0.1), elastic: concentration, angle and decay of sigma_h at "

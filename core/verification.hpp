@@ -101,6 +101,13 @@ std::vector<VerificationResult> verify_plate_hole_crack(const RunSettings& plate
 std::vector<VerificationResult> verify_bending_crack(const RunSettings& bending);
 // Strong interface: matrix failure first; weak: debonding first.
 std::vector<VerificationResult> verify_fibre_competition(const RunSettings& single_fibre);
+// The quasi-static solver against the explicit one (core/quasi_static.hpp), `realisations`
+// seeds from each case's packing.seed: per case the mean first-failure load ratio (within 2 %),
+// the share of realisations whose first failure is within one mean diameter (at least 90 %),
+// and the mean peak-load ratio (reported only).
+std::vector<VerificationResult> verify_quasi_static_agreement(const RunSettings& single_fibre,
+                                                              const RunSettings& plate,
+                                                              std::int64_t realisations);
 std::vector<VerificationCase> verification_cases(const RunSettings& defaults,
                                                  const VerificationOptions& options = {});
 
