@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Whole failure runs of configs/cases/single_fibre.toml (10^4 disks): the quasi-static solver
+# with each linear-solver strategy and the explicit run on the same realisations
+# (bench/quasi_static_speed.cpp), into bench/results/<machine>-quasi-static.csv.
+#   bench/quasi_static_speed.sh [--seeds N] [--solvers ldlt,stale_ldlt,cg] [--no-explicit]
+# The explicit runs take about a minute each at 10^4 disks; the quasi-static ones 35-40 s.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+explicit=--explicit
+args=()
+for a in "$@"; do
+  if [ "$a" = --no-explicit ]; then explicit=; else args+=("$a"); fi
+done
+cmake --preset bench >/dev/null
+cmake --build --preset bench --target cdem_quasi_static_speed
+machine="$(bench/machine_name.sh)"
+out="bench/results/${machine}-quasi-static.csv"
+build/bench/bench/cdem_quasi_static_speed ${explicit} "${args[@]}" | tee "$out"
+echo "written $out"
