@@ -524,8 +524,11 @@ FractureResult run_quasi_static(const RunSettings& s, Specimen specimen, const P
     double hole_area = 0.0;
     for (const Circle& h : specimen.holes)
         hole_area += std::numbers::pi * h.radius * h.radius;
-    Model m = kind == LoadCase::tension ? build_tension_model(s, std::move(specimen))
-                                        : build_tool_model(s, std::move(specimen));
+    Model m;
+    if (kind == LoadCase::tension)
+        m = build_tension_model(s, std::move(specimen));
+    else
+        m = build_tool_model(s, std::move(specimen));
     Particles& p = m.particles;
     Bonds& b = m.bonds;
     const Bounds box = specimen_bounds(p);
@@ -545,7 +548,7 @@ FractureResult run_quasi_static(const RunSettings& s, Specimen specimen, const P
         law = interface_law_in_beam_units(s, b);
         validate_interface_law(law, b);
         double curve_k0 = not_yet;
-        SawTooth last;
+        SawTooth last{{}, {}, 0.0};
         for (const std::int32_t k : interface) {
             const double k0 = interface_stiffness(b, static_cast<std::size_t>(k));
             if (k0 != curve_k0) {

@@ -83,7 +83,7 @@ SawTooth saw_tooth(const InterfaceLaw& law, double k0, int teeth);
 double saw_tooth_dissipation(const SawTooth& t, double k0);
 
 // How the linear systems of the rounds are solved (bench/quasi_static_speed.sh compares them at
-// 10⁴ disks; bench/README.md has the figures):
+// 10⁴ disks; bench/README.md has the figures: ldlt was the fastest, cg did not converge):
 // - ldlt: Eigen's SimplicialLDLT, the pattern analysed once (AMD ordering), refactorised every
 //   round;
 // - cg: conjugate gradients with an incomplete Cholesky preconditioner recomputed every round,

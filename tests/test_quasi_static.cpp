@@ -154,8 +154,9 @@ TEST(QuasiStaticSawTooth, DissipatesTheEnvelopesEnergyAtAnyToothCount) {
             // Each tooth's peak traction against the original envelope at the same opening.
             double gap = 0.0;
             for (std::size_t k = 0; k < t.damage.size(); ++k) {
-                if (k > 0)
+                if (k > 0) {
                     EXPECT_GT(t.jump_opening[k], t.jump_opening[k - 1]);
+                }
                 const double peak = (1.0 - t.damage[k]) * k0 * t.jump_opening[k];
                 gap =
                     std::max(gap, std::abs(peak - cdem::interface_traction(c, t.jump_opening[k])));
