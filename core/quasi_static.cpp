@@ -1,3 +1,7 @@
+// Eigen's dense products would split over OpenMP's threads (omp_get_max_threads, not
+// parallel::threads()): the capacitance work of ldlt_update stays on the run's one thread, and its
+// sums in one order whatever the machine. This file is the only one with dynamic dense matrices.
+#define EIGEN_DONT_PARALLELIZE
 #include "quasi_static.hpp"
 
 #include "boundary.hpp"
@@ -7,12 +11,15 @@
 #include "tools.hpp"
 #include "uniaxial_tension.hpp"
 
+#include <Eigen/Dense>
 #include <Eigen/IterativeLinearSolvers>
+#include <Eigen/OrderingMethods>
 #include <Eigen/SparseCholesky>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <limits>
 #include <numbers>
 #include <numeric>
@@ -98,16 +105,38 @@ const char* linear_solver_name(LinearSolver s) {
         return "cg";
     case LinearSolver::stale_ldlt:
         return "stale_ldlt";
+    case LinearSolver::llt:
+        return "llt";
+    case LinearSolver::ldlt_update:
+        return "ldlt_update";
     }
     return "?";
+}
+
+const char* fill_ordering_name(FillOrdering o) {
+    return o == FillOrdering::amd ? "amd" : "nested_dissection";
 }
 
 // ---------------------------------------------------------------------------------------------
 // The network's stiffness on a fixed pattern.
 
-NetworkStiffness::NetworkStiffness(const Model& m) {
+NetworkStiffness::NetworkStiffness(const Model& m, const std::vector<std::int32_t>& disk_order) {
     const Bonds& b = m.bonds;
-    index_ = number_free_dofs(m.particles, free_);
+    const Particles& p = m.particles;
+    if (disk_order.empty())
+        index_ = number_free_dofs(p, free_);
+    else {
+        if (disk_order.size() != p.size())
+            throw std::invalid_argument("NetworkStiffness: an order of " +
+                                        std::to_string(disk_order.size()) + " disks for " +
+                                        std::to_string(p.size()));
+        index_.assign(p.size() * dofs_per_disk, -1);
+        free_ = 0;
+        for (const std::int32_t d : disk_order)
+            for (std::size_t c = 0; c < dofs_per_disk; ++c)
+                if (!(p.held[static_cast<std::size_t>(d)] & dof_bit[c]))
+                    index_[static_cast<std::size_t>(d) * dofs_per_disk + c] = free_++;
+    }
     element_.resize(b.size());
     std::vector<Eigen::Triplet<double>> entries;
     entries.reserve(b.size() * 36 + static_cast<std::size_t>(free_));
@@ -184,18 +213,346 @@ void NetworkStiffness::assemble(const std::vector<double>& scale,
 }
 
 // ---------------------------------------------------------------------------------------------
+// The fill-reducing order.
+
+std::vector<std::int32_t> fill_reducing_disk_order(const Model& m, FillOrdering o) {
+    // Geometric nested dissection (George 1973, on the disks' reference positions): a part's
+    // disks bonded across its median cut are its separator and come after both halves, so the
+    // fill of a 2D network grows as n log n and the factorisation as n^1.5. The disk order is
+    // a pure function of the positions, the bonds and the indices (ties broken by index).
+    const Particles& p = m.particles;
+    const Bonds& b = m.bonds;
+    const std::size_t n = p.size();
+    std::vector<std::int32_t> start(n + 1, 0), next;
+    for (std::size_t k = 0; k < b.size(); ++k) {
+        ++start[static_cast<std::size_t>(b.i[k]) + 1];
+        ++start[static_cast<std::size_t>(b.j[k]) + 1];
+    }
+    for (std::size_t d = 0; d < n; ++d)
+        start[d + 1] += start[d];
+    next.resize(static_cast<std::size_t>(start[n]));
+    {
+        std::vector<std::int32_t> fill(start.begin(), start.end() - 1);
+        for (std::size_t k = 0; k < b.size(); ++k) {
+            next[static_cast<std::size_t>(fill[static_cast<std::size_t>(b.i[k])]++)] = b.j[k];
+            next[static_cast<std::size_t>(fill[static_cast<std::size_t>(b.j[k])]++)] = b.i[k];
+        }
+    }
+    constexpr std::size_t leaf = 8; // parts this small are numbered as they are
+    std::vector<std::int32_t> disks(n), sequence;
+    std::iota(disks.begin(), disks.end(), 0);
+    sequence.reserve(n);
+    std::vector<std::uint8_t> side(n, 0); // 1 lower half, 2 upper half of the part being cut
+    auto dissect = [&](auto&& self, std::vector<std::int32_t> part) -> void {
+        if (part.size() <= leaf) {
+            sequence.insert(sequence.end(), part.begin(), part.end());
+            return;
+        }
+        double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
+        for (const std::int32_t d : part) {
+            const auto k = static_cast<std::size_t>(d);
+            x0 = std::min(x0, p.x0[k]), x1 = std::max(x1, p.x0[k]);
+            y0 = std::min(y0, p.y0[k]), y1 = std::max(y1, p.y0[k]);
+        }
+        const std::vector<double>& along = x1 - x0 >= y1 - y0 ? p.x0 : p.y0;
+        std::sort(part.begin(), part.end(), [&](std::int32_t a, std::int32_t c) {
+            const double u = along[static_cast<std::size_t>(a)],
+                         w = along[static_cast<std::size_t>(c)];
+            return u < w || (u == w && a < c);
+        });
+        const std::size_t half = part.size() / 2;
+        for (std::size_t at = 0; at < part.size(); ++at)
+            side[static_cast<std::size_t>(part[at])] = at < half ? 1 : 2;
+        std::vector<std::int32_t> lower,
+            upper(part.begin() + static_cast<std::ptrdiff_t>(half), part.end()), separator;
+        for (std::size_t at = 0; at < half; ++at) {
+            const auto d = static_cast<std::size_t>(part[at]);
+            bool cut = false;
+            for (std::int32_t q = start[d]; q < start[d + 1] && !cut; ++q)
+                cut = side[static_cast<std::size_t>(next[static_cast<std::size_t>(q)])] == 2;
+            (cut ? separator : lower).push_back(part[at]);
+        }
+        for (const std::int32_t d : part)
+            side[static_cast<std::size_t>(d)] = 0;
+        part.clear();
+        part.shrink_to_fit();
+        self(self, std::move(lower));
+        self(self, std::move(upper));
+        std::sort(separator.begin(), separator.end());
+        sequence.insert(sequence.end(), separator.begin(), separator.end());
+    };
+    if (o == FillOrdering::amd) {
+        // Eigen's AMD on the disk graph gives P⁻¹: position → disk
+        std::vector<Eigen::Triplet<double>> entries;
+        entries.reserve(next.size() + n);
+        for (std::size_t d = 0; d < n; ++d) {
+            entries.emplace_back(static_cast<int>(d), static_cast<int>(d), 1.0);
+            for (std::int32_t q = start[d]; q < start[d + 1]; ++q)
+                entries.emplace_back(next[static_cast<std::size_t>(q)], static_cast<int>(d), 1.0);
+        }
+        Eigen::SparseMatrix<double> graph(static_cast<Eigen::Index>(n),
+                                          static_cast<Eigen::Index>(n));
+        graph.setFromTriplets(entries.begin(), entries.end());
+        Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> inverse;
+        Eigen::AMDOrdering<int>()(graph, inverse);
+        return {inverse.indices().data(), inverse.indices().data() + n};
+    }
+    dissect(dissect, std::move(disks));
+    return sequence;
+}
+
+// ---------------------------------------------------------------------------------------------
 // The linear solvers.
+
+namespace {
+
+using Factor =
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>>;
+using CholeskyFactor =
+    Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>>;
+
+// Work per solve of the dense capacitance system against the sparse work of the factorisation,
+// per counted operation: Eigen's blocked dense LU runs about ten times the flop rate of the
+// simplicial (scalar, scattered) factorisation.
+constexpr double dense_weight = 0.1;
+// Below this reciprocal condition number of I + Δ G the correction is dropped for a factorisation.
+constexpr double capacitance_rcond = 1e-8;
+
+[[noreturn]] void not_converged(const char* what, std::int64_t iterations, double residual) {
+    throw std::runtime_error(std::string("quasi-static solver: ") + what + " did not converge in " +
+                             std::to_string(iterations) + " iterations (relative residual " +
+                             std::to_string(residual) + ")");
+}
+
+} // namespace
 
 struct NetworkSolver::Impl {
     LinearSolver kind;
     QuasiStaticOptions options;
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
+    Factor ldlt;
+    CholeskyFactor llt;
     bool analysed = false, factor_current = false;
     Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper,
                              Eigen::IncompleteCholesky<double>>
         cg;
     const Eigen::SparseMatrix<double>* matrix = nullptr;
+    std::vector<std::int32_t> diagonal_at; // per DOF, its diagonal's value position
+
+    // ldlt_update: the values at the factorisation, the DOFs T in the order they first
+    // differed, L⁻¹ e_t per t ∈ T (sparse: row, value, rows ascending), G = Eᵀ K₀⁻¹ E, Δ on T
+    // and the factorised capacitance I + Δ G.
+    std::vector<double> base;
+    std::vector<std::int32_t> touched, slot; // slot[dof] = its place in `touched`, −1 if none
+    std::vector<std::vector<std::pair<std::int32_t, double>>> column;
+    Eigen::MatrixXd g;
+    Eigen::SparseMatrix<double> delta;
+    Eigen::VectorXd scaling; // √ of K₀'s diagonal on T
+    Eigen::PartialPivLU<Eigen::MatrixXd> capacitance;
+    bool corrected = false;              // the solves apply the correction
+    double factor_cost = 0.0;            // Σ c_j² of the current factor
+    double cycle_cost = 0.0;             // factor_cost + the corrections' costs since
+    std::int64_t cycle_rounds = 0;       // rounds since the factorisation, that one included
+    double column_nonzeros = 0.0;        // Σ nnz(L⁻¹ e_t) over T
+    double path_cost = 0.0, paths = 0.0; // Σ of a forward column's work, and their count
+    Eigen::VectorXd work;                // dense scratch, zero between uses
+
+    void first_matrix(const Eigen::SparseMatrix<double>& k);
+    void factorise(QuasiStaticStats& stats);
+    Eigen::VectorXd direct_solve(const Eigen::VectorXd& b) const {
+        return kind == LinearSolver::llt ? Eigen::VectorXd(llt.solve(b))
+                                         : Eigen::VectorXd(ldlt.solve(b));
+    }
+    // ldlt_update: the correction for the current values, or false if a fresh factorisation is
+    // the cheaper (or the safer) way.
+    bool correct(QuasiStaticStats& stats);
+    Eigen::VectorXd corrected_solve(const Eigen::VectorXd& b) const;
 };
+
+void NetworkSolver::Impl::first_matrix(const Eigen::SparseMatrix<double>& k) {
+    const auto n = static_cast<std::size_t>(k.rows());
+    slot.assign(n, -1);
+    work = Eigen::VectorXd::Zero(k.rows());
+    diagonal_at.resize(n);
+    for (std::size_t c = 0; c < n; ++c) {
+        const int* begin = k.innerIndexPtr() + k.outerIndexPtr()[c];
+        const int* end = k.innerIndexPtr() + k.outerIndexPtr()[c + 1];
+        diagonal_at[c] = static_cast<std::int32_t>(
+            std::lower_bound(begin, end, static_cast<int>(c)) - k.innerIndexPtr());
+    }
+}
+
+void NetworkSolver::Impl::factorise(QuasiStaticStats& stats) {
+    const bool cholesky = kind == LinearSolver::llt;
+    if (!analysed) {
+        if (cholesky)
+            llt.analyzePattern((*matrix));
+        else
+            ldlt.analyzePattern((*matrix));
+        analysed = true;
+    }
+    if (cholesky)
+        llt.factorize((*matrix));
+    else
+        ldlt.factorize((*matrix));
+    ++stats.factorisations;
+    if ((cholesky ? llt.info() : ldlt.info()) != Eigen::Success)
+        throw std::runtime_error(std::string("quasi-static solver: the ") +
+                                 (cholesky ? "LL^T" : "LDL^T") +
+                                 " factorisation of the network stiffness failed (" +
+                                 std::to_string((*matrix).rows()) + " free DOFs)");
+    if (stats.factor_nonzeros == 0) {
+        // the factor's size and work: the same pattern every time
+        const auto& l =
+            cholesky ? llt.matrixL().nestedExpression() : ldlt.matrixL().nestedExpression();
+        double flops = 0.0;
+        for (Eigen::Index c = 0; c < l.outerSize(); ++c) {
+            const double below = static_cast<double>(l.outerIndexPtr()[c + 1] -
+                                                     l.outerIndexPtr()[c] - (cholesky ? 1 : 0));
+            flops += below * below;
+        }
+        stats.factor_nonzeros = l.nonZeros() - (cholesky ? l.rows() : 0);
+        stats.factor_flops = flops;
+    }
+    factor_cost = stats.factor_flops;
+    // a fresh factor: no correction
+    base.assign((*matrix).valuePtr(), (*matrix).valuePtr() + (*matrix).nonZeros());
+    for (const std::int32_t t : touched)
+        slot[static_cast<std::size_t>(t)] = -1;
+    touched.clear();
+    column.clear();
+    g.resize(0, 0);
+    delta.resize(0, 0);
+    corrected = false;
+    cycle_cost = factor_cost;
+    cycle_rounds = 1;
+    column_nonzeros = 0.0;
+}
+
+bool NetworkSolver::Impl::correct(QuasiStaticStats& stats) {
+    const auto& p = *matrix;
+    const double* v = p.valuePtr();
+    // T grows by the DOFs whose diagonal now differs from K₀'s: a bond's stiffness change moves
+    // the diagonal of each of its DOFs (every diagonal entry of a frame element is positive), a
+    // spring only the diagonal. Should rounding hide one, Δ misses it and the residual check of
+    // the solve catches it.
+    std::vector<std::int32_t> fresh;
+    for (std::size_t c = 0; c < diagonal_at.size(); ++c)
+        if (slot[c] < 0 && v[diagonal_at[c]] != base[static_cast<std::size_t>(diagonal_at[c])])
+            fresh.push_back(static_cast<std::int32_t>(c));
+    if (touched.empty() && fresh.empty()) {
+        corrected = false; // K = K₀: the factor is exact
+        return true;
+    }
+    // The estimated cost of this round's correction, against the average since the factorisation
+    // (refactorise when the marginal cost passes the average: the least mean cost per round).
+    const double r = static_cast<double>(touched.size() + fresh.size());
+    const double per_column =
+        touched.empty() ? 0.0 : column_nonzeros / static_cast<double>(touched.size());
+    const double path = paths > 0.0 ? path_cost / paths : 0.0;
+    const double cost = dense_weight * (2.0 / 3.0) * r * r * r +
+                        static_cast<double>(fresh.size()) * (path + r * per_column) +
+                        4.0 * r * per_column;
+    if (cost > cycle_cost / static_cast<double>(cycle_rounds))
+        return false;
+    // L⁻¹ e_t of each new DOF: the path from t to the root of the elimination tree (the parent
+    // of column j is its first row below the diagonal), in ascending rows
+    const auto& l = ldlt.matrixL().nestedExpression();
+    const int* lp = l.outerIndexPtr();
+    const int* li = l.innerIndexPtr();
+    const double* lx = l.valuePtr();
+    const auto& d = ldlt.vectorD();
+    for (const std::int32_t t : fresh) {
+        std::vector<std::pair<std::int32_t, double>> col;
+        work[t] = 1.0;
+        double done = 0.0;
+        for (int j = t; j >= 0; j = lp[j] < lp[j + 1] ? li[lp[j]] : -1) {
+            const double y = work[j];
+            work[j] = 0.0;
+            col.emplace_back(j, y);
+            for (int q = lp[j]; q < lp[j + 1]; ++q)
+                work[li[q]] -= lx[q] * y;
+            done += lp[j + 1] - lp[j];
+        }
+        path_cost += done;
+        paths += 1.0;
+        slot[static_cast<std::size_t>(t)] = static_cast<std::int32_t>(touched.size());
+        touched.push_back(t);
+        column_nonzeros += static_cast<double>(col.size());
+        column.push_back(std::move(col));
+    }
+    // G's new rows and columns: G_ab = Σ_j y_a[j] y_b[j] / D_j, scattered a against each b
+    const auto n = static_cast<Eigen::Index>(touched.size());
+    const Eigen::Index old = g.rows();
+    Eigen::MatrixXd grown(n, n);
+    grown.topLeftCorner(old, old) = g;
+    for (Eigen::Index a = old; a < n; ++a) {
+        for (const auto& [j, y] : column[static_cast<std::size_t>(a)])
+            work[j] = y / d[j];
+        for (Eigen::Index b = 0; b <= a; ++b) {
+            double sum = 0.0;
+            for (const auto& [j, y] : column[static_cast<std::size_t>(b)])
+                sum += y * work[j];
+            grown(a, b) = grown(b, a) = sum;
+        }
+        for (const auto& [j, y] : column[static_cast<std::size_t>(a)])
+            work[j] = 0.0;
+    }
+    g = std::move(grown);
+    // Δ = K − K₀ on T, sparse (the entries of the bonds that changed)
+    std::vector<Eigen::Triplet<double>> entries;
+    for (Eigen::Index b = 0; b < n; ++b) {
+        const int c = touched[static_cast<std::size_t>(b)];
+        for (Eigen::Index q = p.outerIndexPtr()[c]; q < p.outerIndexPtr()[c + 1]; ++q)
+            if (const std::int32_t a = slot[static_cast<std::size_t>(p.innerIndexPtr()[q])];
+                a >= 0 && v[q] != base[static_cast<std::size_t>(q)])
+                entries.emplace_back(a, static_cast<int>(b),
+                                     v[q] - base[static_cast<std::size_t>(q)]);
+    }
+    delta.resize(n, n);
+    delta.setFromTriplets(entries.begin(), entries.end());
+    // The capacitance in DOFs scaled by √(K₀ diagonal), S⁻¹(I + Δ G)S: translations and
+    // rotations differ by R² in stiffness, which would make an unscaled condition number
+    // meaningless.
+    scaling.resize(n);
+    for (Eigen::Index a = 0; a < n; ++a)
+        scaling[a] = std::sqrt(
+            base[static_cast<std::size_t>(diagonal_at[static_cast<std::size_t>(touched[a])])]);
+    Eigen::MatrixXd m = delta * g;
+    for (Eigen::Index c = 0; c < n; ++c)
+        for (Eigen::Index a = 0; a < n; ++a)
+            m(a, c) = (a == c ? 1.0 : 0.0) + m(a, c) * scaling[c] / scaling[a];
+    capacitance.compute(m);
+    if (!(capacitance.rcond() >= capacitance_rcond))
+        return false;
+    corrected = true;
+    cycle_cost += cost;
+    ++cycle_rounds;
+    stats.largest_correction = std::max<std::int64_t>(stats.largest_correction, n);
+    return true;
+}
+
+Eigen::VectorXd NetworkSolver::Impl::corrected_solve(const Eigen::VectorXd& b) const {
+    // K⁻¹b = Pᵀ L⁻ᵀ D⁻¹ (f − Σ_t z_t L⁻¹e_t), f = L⁻¹ P b, (I + Δ G) z = Δ s, s_t = (L⁻¹e_t)ᵀ D⁻¹ f
+    Eigen::VectorXd f = b;
+    ldlt.matrixL().solveInPlace(f);
+    const auto& d = ldlt.vectorD();
+    const auto n = static_cast<Eigen::Index>(touched.size());
+    Eigen::VectorXd s(n);
+    for (Eigen::Index a = 0; a < n; ++a) {
+        double sum = 0.0;
+        for (const auto& [j, y] : column[static_cast<std::size_t>(a)])
+            sum += y * f[j] / d[j];
+        s[a] = sum;
+    }
+    const Eigen::VectorXd z =
+        scaling.asDiagonal() * capacitance.solve(scaling.cwiseInverse().asDiagonal() * (delta * s));
+    for (Eigen::Index a = 0; a < n; ++a)
+        for (const auto& [j, y] : column[static_cast<std::size_t>(a)])
+            f[j] -= z[a] * y;
+    f = f.cwiseQuotient(d);
+    ldlt.matrixU().solveInPlace(f);
+    return f;
+}
 
 NetworkSolver::NetworkSolver(LinearSolver kind, const QuasiStaticOptions& options)
     : impl_(std::make_unique<Impl>()) {
@@ -207,48 +564,34 @@ NetworkSolver::NetworkSolver(LinearSolver kind, const QuasiStaticOptions& option
 
 NetworkSolver::~NetworkSolver() = default;
 
-namespace {
-
-void factorise(Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>& ldlt, bool& analysed,
-               const Eigen::SparseMatrix<double>& k, QuasiStaticStats& stats) {
-    if (!analysed) {
-        ldlt.analyzePattern(k);
-        analysed = true;
-    }
-    ldlt.factorize(k);
-    ++stats.factorisations;
-    if (ldlt.info() != Eigen::Success)
-        throw std::runtime_error("quasi-static solver: the LDL^T factorisation of the network "
-                                 "stiffness failed (" +
-                                 std::to_string(k.rows()) + " free DOFs)");
-}
-
-[[noreturn]] void not_converged(const char* what, std::int64_t iterations, double residual) {
-    throw std::runtime_error(std::string("quasi-static solver: ") + what + " did not converge in " +
-                             std::to_string(iterations) + " iterations (relative residual " +
-                             std::to_string(residual) + ")");
-}
-
-} // namespace
-
 void NetworkSolver::update(const Eigen::SparseMatrix<double>& k) {
     Impl& s = *impl_;
     s.matrix = &k;
-    switch (s.kind) {
-    case LinearSolver::ldlt:
-        factorise(s.ldlt, s.analysed, k, stats_);
-        break;
-    case LinearSolver::cg:
+    if (s.kind == LinearSolver::cg) {
         s.cg.compute(k);
         ++stats_.factorisations;
         if (s.cg.info() != Eigen::Success)
             throw std::runtime_error("quasi-static solver: the incomplete Cholesky "
                                      "factorisation of the network stiffness failed");
+        return;
+    }
+    if (s.diagonal_at.empty())
+        s.first_matrix(k);
+    switch (s.kind) {
+    case LinearSolver::ldlt:
+    case LinearSolver::llt:
+        s.factorise(stats_);
+        break;
+    case LinearSolver::ldlt_update:
+        if (!s.analysed || !s.correct(stats_))
+            s.factorise(stats_);
         break;
     case LinearSolver::stale_ldlt:
         if (!s.analysed)
-            factorise(s.ldlt, s.analysed, k, stats_);
+            s.factorise(stats_);
         s.factor_current = stats_.solves == 0;
+        break;
+    case LinearSolver::cg:
         break;
     }
 }
@@ -260,7 +603,21 @@ Eigen::VectorXd NetworkSolver::solve(const Eigen::VectorXd& b, const Eigen::Vect
     Eigen::VectorXd u;
     switch (s.kind) {
     case LinearSolver::ldlt:
-        u = s.ldlt.solve(b);
+    case LinearSolver::llt:
+        u = s.direct_solve(b);
+        break;
+    case LinearSolver::ldlt_update:
+        if (!s.corrected) {
+            u = s.direct_solve(b);
+            break;
+        }
+        u = s.corrected_solve(b);
+        // The correction is exact in exact arithmetic; its rounding is checked, and a round it
+        // fails is solved with a fresh factor.
+        if (!((b - k * u).norm() <= s.options.relative_residual * b.norm())) {
+            s.factorise(stats_);
+            u = s.direct_solve(b);
+        }
         break;
     case LinearSolver::cg:
         u = s.cg.solveWithGuess(b, guess);
@@ -270,7 +627,7 @@ Eigen::VectorXd NetworkSolver::solve(const Eigen::VectorXd& b, const Eigen::Vect
         break;
     case LinearSolver::stale_ldlt: {
         if (s.factor_current) {
-            u = s.ldlt.solve(b);
+            u = s.direct_solve(b);
             break;
         }
         // Preconditioned conjugate gradients, M⁻¹ = the stale factor's solve.
@@ -278,7 +635,7 @@ Eigen::VectorXd NetworkSolver::solve(const Eigen::VectorXd& b, const Eigen::Vect
         u = guess;
         Eigen::VectorXd r = b - k * u;
         bool converged = r.norm() <= target;
-        Eigen::VectorXd z = s.ldlt.solve(r), d = z;
+        Eigen::VectorXd z = s.direct_solve(r), d = z;
         double rz = r.dot(z);
         int it = 0;
         for (; !converged && it < s.options.refactor_after; ++it) {
@@ -291,7 +648,7 @@ Eigen::VectorXd NetworkSolver::solve(const Eigen::VectorXd& b, const Eigen::Vect
                 ++it;
                 break;
             }
-            z = s.ldlt.solve(r);
+            z = s.direct_solve(r);
             const double rz_next = r.dot(z);
             d = z + (rz_next / rz) * d;
             rz = rz_next;
@@ -299,9 +656,9 @@ Eigen::VectorXd NetworkSolver::solve(const Eigen::VectorXd& b, const Eigen::Vect
         stats_.iterations += it;
         if (!converged) {
             // The factor has gone stale: a fresh one, and the exact solve it gives.
-            factorise(s.ldlt, s.analysed, k, stats_);
+            s.factorise(stats_);
             s.factor_current = true;
-            u = s.ldlt.solve(b);
+            u = s.direct_solve(b);
         }
         break;
     }
@@ -516,6 +873,7 @@ struct UnitSolution {
 FractureResult run_quasi_static(const RunSettings& s, Specimen specimen, const Progress& progress,
                                 const QuasiStaticOptions& options, QuasiStaticStats* stats_out) {
     const auto started = std::chrono::steady_clock::now();
+    const std::clock_t cpu_started = std::clock();
     FractureResult out;
     const LoadCase kind = load_case(s.test_case.kind);
     if (std::string why = quasi_static_refusal(s); !why.empty())
@@ -571,7 +929,9 @@ FractureResult run_quasi_static(const RunSettings& s, Specimen specimen, const P
     const Box region{box.xmin, box.ymin, box.xmax, box.ymax};
     const std::vector<double> areas = particle_areas(p, convention, region, hole_area);
 
-    NetworkStiffness net(m);
+    NetworkStiffness net(m, options.solver == LinearSolver::cg
+                                ? std::vector<std::int32_t>{}
+                                : fill_reducing_disk_order(m, options.ordering));
     NetworkSolver solver(options.solver, options);
     const auto& index = net.index();
     std::vector<std::uint8_t> grounded = grounded_disks(p, b, scale);
@@ -581,14 +941,33 @@ FractureResult run_quasi_static(const RunSettings& s, Specimen specimen, const P
     Eigen::VectorXd end(static_cast<Eigen::Index>(loading.end.size()));
     for (std::size_t d = 0; d < loading.end.size(); ++d)
         end[static_cast<Eigen::Index>(d)] = loading.end[d];
+    std::vector<std::size_t> pushed_bonds;
+    for (std::size_t k = 0; k < b.size(); ++k)
+        for (const std::int32_t d : {b.i[k], b.j[k]})
+            for (std::size_t c = 0; c < dofs_per_disk; ++c)
+                if (loading.end[static_cast<std::size_t>(d) * dofs_per_disk + c] != 0.0 &&
+                    (pushed_bonds.empty() || pushed_bonds.back() != k))
+                    pushed_bonds.push_back(k);
     auto solve_unit = [&] {
         UnitSolution sol;
-        const LinearResponse pushed =
-            linear_response(net, b, scale, end, areas, s.specimen.thickness);
-        Eigen::VectorXd rhs(net.free_dofs());
-        for (std::size_t d = 0; d < index.size(); ++d)
-            if (index[d] >= 0)
-                rhs[index[d]] = -pushed.external[d];
+        // −K_fp u_p from the bonds with a prescribed end (the others add exact zeros)
+        Eigen::VectorXd rhs = Eigen::VectorXd::Zero(net.free_dofs());
+        for (const std::size_t k : pushed_bonds) {
+            if (scale[k] == 0.0)
+                continue;
+            const auto dofs = element_dofs(b, k, index);
+            Eigen::Matrix<double, 6, 1> ue;
+            for (std::size_t c = 0; c < dofs_per_disk; ++c) {
+                ue[static_cast<Eigen::Index>(c)] =
+                    end[static_cast<Eigen::Index>(static_cast<std::size_t>(b.i[k]) * 3 + c)];
+                ue[static_cast<Eigen::Index>(3 + c)] =
+                    end[static_cast<Eigen::Index>(static_cast<std::size_t>(b.j[k]) * 3 + c)];
+            }
+            const Eigen::Matrix<double, 6, 1> f = scale[k] * (net.element(k) * ue);
+            for (int r = 0; r < 6; ++r)
+                if (dofs[static_cast<std::size_t>(r)] >= 0)
+                    rhs[dofs[static_cast<std::size_t>(r)]] -= f[r];
+        }
         const Eigen::VectorXd free = solver.solve(rhs, free_guess);
         free_guess = free;
         sol.u = end;
@@ -767,10 +1146,13 @@ FractureResult run_quasi_static(const RunSettings& s, Specimen specimen, const P
         if (!captured) {
             snapshot("initiation"); // σ_h as the criterion saw it, before anything breaks
             captured = true;
-            if (stats_out)
+            if (stats_out) {
                 stats_out->seconds_to_initiation =
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - started)
                         .count();
+                stats_out->cpu_seconds_to_initiation =
+                    static_cast<double>(std::clock() - cpu_started) / CLOCKS_PER_SEC;
+            }
         }
         if (failing_disks.empty() && jumping_bonds.empty())
             continue; // onsets only: the same solution, the next candidate
@@ -857,6 +1239,7 @@ FractureResult run_quasi_static(const RunSettings& s, Specimen specimen, const P
     stats.free_dofs = net.free_dofs();
     if (stats_out) {
         stats.seconds_to_initiation = stats_out->seconds_to_initiation;
+        stats.cpu_seconds_to_initiation = stats_out->cpu_seconds_to_initiation;
         *stats_out = stats;
     }
     out.final_state = std::move(m);

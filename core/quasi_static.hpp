@@ -83,35 +83,66 @@ SawTooth saw_tooth(const InterfaceLaw& law, double k0, int teeth);
 double saw_tooth_dissipation(const SawTooth& t, double k0);
 
 // How the linear systems of the rounds are solved (bench/quasi_static_speed.sh compares them at
-// 10⁴ disks; bench/README.md has the figures: ldlt was the fastest, cg did not converge):
-// - ldlt: Eigen's SimplicialLDLT, the pattern analysed once (AMD ordering), refactorised every
-//   round;
+// 10⁴ disks; bench/README.md has the figures):
+// - ldlt: Eigen's SimplicialLDLT on the matrix permuted by `ordering`, the pattern analysed
+//   once, refactorised every round;
+// - llt: the same with SimplicialLLT (square roots on the diagonal instead of D);
+// - ldlt_update (the default, the fastest): the LDLᵀ factor of an earlier round's matrix K₀
+//   and the exact correction of what changed since (Sherman–Morrison–Woodbury): the rows and
+//   columns T where K differs from K₀ form K = K₀ + E Δ Eᵀ, E the columns of the identity on T,
+//   so K⁻¹b = K₀⁻¹(b − E z) with (I + Δ G) z = Δ Eᵀ K₀⁻¹ b and G = Eᵀ K₀⁻¹ E. A round breaks or
+//   softens a few bonds (the DOFs of a failed disk and its neighbours), so T grows by tens of
+//   DOFs a round; G's new columns come from forward solves L⁻¹ e_t, which touch only the path
+//   from t to the root of the elimination tree, and a solve is then one forward and one backward
+//   substitution plus |T|-sized dense work. The factor is renewed when the correction's
+//   estimated cost per round exceeds the average cost per round since the last factorisation
+//   (a deterministic count of operations, never a clock, so the same inputs give the same
+//   bytes), when the capacitance matrix I + Δ G is ill-conditioned, or when the corrected
+//   solution's residual is above `relative_residual` (then the round is solved afresh);
 // - cg: conjugate gradients with an incomplete Cholesky preconditioner recomputed every round,
-//   warm-started from the previous round's solution (solveWithGuess);
+//   warm-started from the previous round's solution (solveWithGuess); did not converge at 10⁴;
 // - stale_ldlt: conjugate gradients preconditioned by the LDLᵀ factor of an earlier round's
-//   matrix, warm-started. A round changes the stiffness of a few bonds, a low-rank change, so
-//   the stale factor is a nearly exact inverse and a few iterations converge; the factor is
-//   renewed when a solve needs more than `refactor_after` iterations.
-enum class LinearSolver : std::uint8_t { ldlt, cg, stale_ldlt };
+//   matrix, warm-started; the factor is renewed when a solve needs more than `refactor_after`
+//   iterations.
+enum class LinearSolver : std::uint8_t { ldlt, cg, stale_ldlt, llt, ldlt_update };
 const char* linear_solver_name(LinearSolver s);
+
+// The fill-reducing ordering of the free DOFs, computed once from the intact network on the
+// graph of the disks (bonds as edges; the three DOFs of a disk kept together, as the 3 × 3 blocks
+// of the stiffness are), and built into NetworkStiffness's numbering, so that no matrix is
+// permuted in the rounds (fill_reducing_disk_order):
+// - amd (the default: the least fill at 10⁴ disks, bench/README.md): Eigen's approximate
+//   minimum degree on the disk graph;
+// - nested_dissection: geometric nested dissection of the disks (recursive median bisection
+//   along the longer side of each part's bounding box of reference positions; the part's disks
+//   bonded across the cut form its separator, numbered after both halves).
+enum class FillOrdering : std::uint8_t { amd, nested_dissection };
+const char* fill_ordering_name(FillOrdering o);
 
 // Numerical choices of the solver. They are not config keys: they change how closely the result
 // approximates the envelope or how fast it comes, not the model, and a new key would change the
 // resolved config (hence the hash) of every existing study.
 struct QuasiStaticOptions {
-    LinearSolver solver = LinearSolver::ldlt; // the fastest at 10⁴ disks (bench/README.md)
-    int interface_teeth = 20;                 // teeth per interface bond
-    double relative_residual = 1e-11;         // iterative solvers: ‖K u − b‖ ≤ this ‖b‖
-    int refactor_after = 40;                  // stale_ldlt: iterations before a fresh factorisation
-    int max_iterations = 2000;                // iterative solvers: a solve that needs more throws
-    std::int64_t stop_after_events = -1;      // ≥ 0: stop after the round of this many events
+    LinearSolver solver = LinearSolver::ldlt_update; // the fastest at 10⁴ disks (bench/README.md)
+    FillOrdering ordering = FillOrdering::amd;
+    int interface_teeth = 20;         // teeth per interface bond
+    double relative_residual = 1e-11; // iterative solvers and ldlt_update: ‖K u − b‖ ≤ this ‖b‖
+    int refactor_after = 40;          // stale_ldlt: iterations before a fresh factorisation
+    int max_iterations = 2000;           // iterative solvers: a solve that needs more throws
+    std::int64_t stop_after_events = -1; // ≥ 0: stop after the round of this many events
 };
 
 // Counts of the linear algebra, for the benchmarks.
 struct QuasiStaticStats {
     std::int64_t rounds = 0, solves = 0, factorisations = 0, iterations = 0;
     std::int64_t free_dofs = 0;
-    double seconds_to_initiation = 0.0; // wall time from the start to the first event
+    std::int64_t factor_nonzeros = 0;    // nonzeros of L (direct strategies), below the diagonal
+    double factor_flops = 0.0;           // Σ_j c_j² over L's columns: the factorisation's work
+    std::int64_t largest_correction = 0; // ldlt_update: the most DOFs in T at once
+    double seconds_to_initiation = 0.0;  // wall time from the start to the first event
+    // the process's CPU time over the same span (std::clock): on a shared machine, the part of
+    // the wall time that was this run's
+    double cpu_seconds_to_initiation = 0.0;
 };
 
 // The stiffness of the bonded network over the free DOFs (3 per disk), on a pattern fixed at
@@ -121,10 +152,11 @@ class NetworkStiffness {
   public:
     // The spring on every free DOF, in its intact diagonal, that removes partial mechanisms.
     static constexpr double mechanism_guard = 1e-12;
-    explicit NetworkStiffness(const Model& m);
+    // `disk_order`: the disks in the order their free DOFs are numbered (empty: index order).
+    explicit NetworkStiffness(const Model& m, const std::vector<std::int32_t>& disk_order = {});
     void assemble(const std::vector<double>& scale, const std::vector<std::uint8_t>& grounded);
     const Eigen::SparseMatrix<double>& matrix() const { return k_; }
-    // Free-DOF index of every (disk, component), −1 where held (number_free_dofs).
+    // Free-DOF index of every (disk, component), −1 where held, numbered in `disk_order`.
     const std::vector<std::int64_t>& index() const { return index_; }
     const Eigen::Matrix<double, 6, 6>& element(std::size_t bond) const { return element_[bond]; }
     std::int64_t free_dofs() const { return free_; }
@@ -139,7 +171,12 @@ class NetworkStiffness {
     Eigen::SparseMatrix<double> k_;
 };
 
-// One of the LinearSolver strategies over a matrix of fixed pattern.
+// The disks of `m` in the fill-reducing order `o`, a permutation of 0 … disks − 1 (a pure
+// function of the reference positions, the bonds and the indices).
+std::vector<std::int32_t> fill_reducing_disk_order(const Model& m, FillOrdering o);
+
+// One of the LinearSolver strategies over a matrix of fixed pattern, factorised as numbered
+// (NetworkStiffness numbers the DOFs in the fill-reducing order).
 class NetworkSolver {
   public:
     NetworkSolver(LinearSolver kind, const QuasiStaticOptions& options);

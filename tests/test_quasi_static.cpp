@@ -285,3 +285,85 @@ TEST(QuasiStatic, InitiationLoadAgreesWithTheExplicitRun) {
     EXPECT_NEAR(a, b, 0.03 * b);
     EXPECT_EQ(qs.report.first_mechanism, ex.report.first_mechanism);
 }
+
+// Both fill-reducing orders are permutations of the disks.
+TEST(QuasiStaticSolver, FillReducingOrdersArePermutations) {
+    const auto s = single_fibre("quasi-static");
+    const cdem::Model m = cdem::build_tension_model(s, cdem::build_specimen(s));
+    for (const auto o : {cdem::FillOrdering::amd, cdem::FillOrdering::nested_dissection}) {
+        std::vector<std::int32_t> order = cdem::fill_reducing_disk_order(m, o);
+        ASSERT_EQ(order.size(), m.particles.size()) << cdem::fill_ordering_name(o);
+        std::sort(order.begin(), order.end());
+        for (std::size_t k = 0; k < order.size(); ++k)
+            ASSERT_EQ(order[k], static_cast<std::int32_t>(k)) << cdem::fill_ordering_name(o);
+    }
+}
+
+// ldlt_update's Woodbury correction solves the changed matrix as a fresh factorisation does:
+// bonds removed and softened round after round (and a disk's spring, as for a floating
+// cluster), the same solutions to round-off.
+TEST(QuasiStaticSolver, CorrectedSolvesAgreeWithAFreshFactorisation) {
+    const auto s = single_fibre("quasi-static");
+    const cdem::Model m = cdem::build_tension_model(s, cdem::build_specimen(s));
+    const cdem::NetworkStiffness net(m, cdem::fill_reducing_disk_order(m, cdem::FillOrdering::amd));
+    std::vector<double> scale(m.bonds.size(), 1.0);
+    std::vector<std::uint8_t> grounded(m.particles.size(), 1);
+    cdem::QuasiStaticOptions options;
+    cdem::NetworkSolver updated(cdem::LinearSolver::ldlt_update, options);
+    // forces on the disks, no torques (as the loading's): the solves' residual check is on the
+    // loads' norm
+    Eigen::VectorXd b = Eigen::VectorXd::Zero(net.free_dofs());
+    for (std::size_t d = 0; d < m.particles.size(); ++d)
+        for (std::size_t c = 0; c < 2; ++c)
+            if (const auto f = net.index()[3 * d + c]; f >= 0)
+                b[f] = std::cos(0.61 * static_cast<double>(3 * d + c));
+    std::size_t bond = 7;
+    for (int round = 0; round < 12; ++round) {
+        if (round > 0)
+            for (int c = 0; c < 3; ++c) {
+                scale[bond % scale.size()] = c == 0 ? 0.0 : 0.5 * scale[bond % scale.size()];
+                bond += 131;
+            }
+        if (round == 6)
+            grounded[5] = 0;
+        cdem::NetworkStiffness fresh_net = net;
+        fresh_net.assemble(scale, grounded);
+        cdem::NetworkSolver fresh(cdem::LinearSolver::ldlt, options);
+        fresh.update(fresh_net.matrix());
+        const Eigen::VectorXd expected = fresh.solve(b, b);
+        cdem::NetworkStiffness& k = fresh_net;
+        updated.update(k.matrix());
+        const Eigen::VectorXd got = updated.solve(b, b);
+        EXPECT_LT((got - expected).norm(), 1e-9 * expected.norm()) << "round " << round;
+    }
+    // most rounds are corrections (the cost rule may renew the factor once it pays)
+    EXPECT_LE(updated.stats().factorisations, 3);
+    EXPECT_GT(updated.stats().largest_correction, 0);
+}
+
+// Every strategy and order runs the same failure: the same events, loads to round-off.
+TEST(QuasiStaticSolver, StrategiesAndOrdersGiveTheSameRun) {
+    const auto s = single_fibre("quasi-static");
+    const cdem::Specimen specimen = cdem::build_specimen(s);
+    const auto reference = cdem::run_quasi_static(s, specimen);
+    for (const auto solver : {cdem::LinearSolver::ldlt, cdem::LinearSolver::llt,
+                              cdem::LinearSolver::stale_ldlt, cdem::LinearSolver::ldlt_update})
+        for (const auto o : {cdem::FillOrdering::amd, cdem::FillOrdering::nested_dissection}) {
+            cdem::QuasiStaticOptions options;
+            options.solver = solver;
+            options.ordering = o;
+            const auto r = cdem::run_quasi_static(s, specimen, {}, options);
+            const std::string what =
+                std::string(cdem::linear_solver_name(solver)) + " " + cdem::fill_ordering_name(o);
+            ASSERT_EQ(r.events.size(), reference.events.size()) << what;
+            for (std::size_t k = 0; k < r.events.size(); ++k) {
+                EXPECT_EQ(r.events[k].id, reference.events[k].id) << what;
+                EXPECT_NEAR(r.events[k].load, reference.events[k].load,
+                            1e-8 * std::abs(reference.events[k].load))
+                    << what;
+            }
+            EXPECT_NEAR(r.report.peak_load, reference.report.peak_load,
+                        1e-8 * reference.report.peak_load)
+                << what;
+        }
+}
