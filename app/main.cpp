@@ -498,9 +498,11 @@ int calibrate_command(const std::string& config_path, const std::string& output,
 // The shipped calibrations --full verifies: each calibration config with its material file.
 constexpr const char* shipped_materials[] = {"alumina", "aluminium"};
 
-int validate_command(const std::vector<std::string>& names, bool json, bool full) {
+int validate_command(const std::vector<std::string>& names, bool json, bool full,
+                     std::int64_t realisations) {
     cdem::VerificationOptions options;
     options.full = full;
+    options.realisations = realisations;
     const bool wants_calibration =
         names.empty() || std::find(names.begin(), names.end(), "calibration") != names.end();
     if (full && wants_calibration)
@@ -1013,6 +1015,12 @@ int main(int argc, char** argv) {
                        "the issue's full sizes (10^4-disk packings; the shipped materials of "
                        "configs/materials/, run from the repository root) instead of CI's "
                        "reduced ones");
+    std::int64_t realisations = 0;
+    validate
+        ->add_option("--realisations", realisations,
+                     "quasi_static_agreement: realisations per case (default 4, 20 with "
+                     "--full), to cut a --full run to the time it has")
+        ->check(CLI::PositiveNumber);
 
     auto* config = app.add_subcommand("config", "Show configuration keys");
     bool show_defaults = false;
@@ -1078,7 +1086,7 @@ int main(int argc, char** argv) {
                     std::printf("%-18s %s\n", c.name.c_str(), c.description.c_str());
                 return 0;
             }
-            return validate_command(names, validate_json, full);
+            return validate_command(names, validate_json, full, realisations);
         }
         if (*config) {
             if (!check_path.empty()) {

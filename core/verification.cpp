@@ -480,11 +480,21 @@ std::vector<VerificationResult> verify_quasi_static_agreement(const RunSettings&
     // within 2 % of the explicit runs' on the same seeds, the initiation sites within one mean
     // diameter in at least 90 % of them; the peak loads' agreement is reported (tolerance 1:
     // not held to anything, since the explicit peak depends on the loading rate).
+    //
+    // Beside it, reported only: the mirror-aware share. Both cases are symmetric about the
+    // horizontal line through the hole's (the fibre's) centre, y = y_c, and σ_h peaks equally at
+    // both poles θ = ±90° (Kirsch, Eshelby: MODEL.md §8); which pole reaches σ_f^μ first is
+    // decided by the packing's fluctuations, a near tie that the explicit run's stress waves
+    // and RDEF's check interval can tip either way. A site within one diameter of the other
+    // solver's site or of its mirror image (x, 2 y_c − y) counts as the same pole. And per
+    // realisation, both sites (in mean diameters from the centre) and the two distances.
+    constexpr double reported = std::numeric_limits<double>::infinity();
     std::vector<VerificationResult> out;
     for (const auto& [label, base] :
          {std::pair<std::string, RunSettings>{"single_fibre", single_fibre}, {"plate", plate}}) {
         double qs_initiation = 0.0, ex_initiation = 0.0, qs_peak = 0.0, ex_peak = 0.0;
-        std::int64_t same_site = 0;
+        std::int64_t same_site = 0, same_pole = 0;
+        std::vector<VerificationResult> sites;
         for (std::int64_t k = 0; k < realisations; ++k) {
             RunSettings s = base;
             s.packing.seed = base.packing.seed + k;
@@ -507,19 +517,45 @@ std::vector<VerificationResult> verify_quasi_static_agreement(const RunSettings&
             const auto [qx, qy] = first_site(q);
             const auto [ex, ey] = first_site(e);
             const double diameter = 2.0 * mean_radius(specimen.particles);
-            same_site += std::hypot(qx - ex, qy - ey) <= diameter;
+            // the symmetry's centre: the hole's, the fibre's, or the specimen's
+            const Bounds box = specimen_bounds(specimen.particles);
+            double cx = 0.5 * (box.xmin + box.xmax), cy = 0.5 * (box.ymin + box.ymax);
+            if (!specimen.holes.empty())
+                cx = specimen.holes.front().x, cy = specimen.holes.front().y;
+            else if (!specimen.fibres.fibres.empty())
+                cx = specimen.fibres.fibres.front().x, cy = specimen.fibres.fibres.front().y;
+            const double apart = std::hypot(qx - ex, qy - ey) / diameter;
+            const double mirrored = std::hypot(qx - ex, qy - (2.0 * cy - ey)) / diameter;
+            same_site += apart <= 1.0;
+            same_pole += std::min(apart, mirrored) <= 1.0;
+            char text[256];
+            std::snprintf(text, sizeof text,
+                          "seed %lld: first failure at (%.1f, %.1f) quasi-static, (%.1f, %.1f) "
+                          "explicit [D from the centre]; apart [D] (mirror image: %.2f D)",
+                          static_cast<long long>(s.packing.seed), (qx - cx) / diameter,
+                          (qy - cy) / diameter, (ex - cx) / diameter, (ey - cy) / diameter,
+                          mirrored);
+            sites.push_back({"quasi_static_agreement." + label + ".site." + std::to_string(k), text,
+                             apart, 0.0, reported, true});
         }
         const double n = static_cast<double>(realisations);
         out.push_back(judged("quasi_static_agreement." + label + ".initiation",
-                             "mean first-failure load, quasi-static over explicit [-]",
+                             "mean first-failure load, quasi-static over explicit [-] (n = " +
+                                 std::to_string(realisations) + ")",
                              qs_initiation / ex_initiation, 1.0, 0.02));
         const double share = static_cast<double>(same_site) / n;
         out.push_back({"quasi_static_agreement." + label + ".site",
                        "share of realisations initiating within one diameter [-]", share, 1.0, 0.1,
                        share >= 0.9});
+        out.push_back({"quasi_static_agreement." + label + ".site_mirror_aware",
+                       "share within one diameter of the other site or its mirror image through "
+                       "y = y_c [-] (reported, not the issue's criterion)",
+                       static_cast<double>(same_pole) / n, 1.0, reported, true});
         out.push_back(judged("quasi_static_agreement." + label + ".peak",
                              "mean peak load, quasi-static over explicit [-] (reported)",
                              qs_peak / ex_peak, 1.0, 1.0));
+        for (auto& r : sites)
+            out.push_back(std::move(r));
     }
     return out;
 }
@@ -618,7 +654,9 @@ std::vector<VerificationCase> verification_cases(const RunSettings& defaults,
                  plate.packing.disks = 2500;
              return verify_quasi_static_agreement(
                  small_case(options.cases.at("single_fibre"), options), plate,
-                 options.full ? 20 : 4);
+                 options.realisations > 0 ? options.realisations
+                 : options.full           ? 20
+                                          : 4);
          }},
         {"kirsch",
          "plate with a hole (a/W = 0.1), elastic: concentration, angle and decay of sigma_h at "

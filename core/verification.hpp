@@ -78,6 +78,9 @@ struct VerificationCase {
 
 struct VerificationOptions {
     bool full = false; // the full sizes instead of CI's reduced ones
+    // quasi_static_agreement: realisations per case (0: 4, or 20 with `full`), for a --full run
+    // cut to what the time allows
+    std::int64_t realisations = 0;
     // --full calibration: each shipped calibration config with its material file applied.
     std::vector<RunSettings> calibrated;
     // The shipped cases by name (configs/cases/NAME.toml), read by the caller: the failure
@@ -104,7 +107,9 @@ std::vector<VerificationResult> verify_fibre_competition(const RunSettings& sing
 // The quasi-static solver against the explicit one (core/quasi_static.hpp), `realisations`
 // seeds from each case's packing.seed: per case the mean first-failure load ratio (within 2 %),
 // the share of realisations whose first failure is within one mean diameter (at least 90 %),
-// and the mean peak-load ratio (reported only).
+// and the mean peak-load ratio (reported only); beside them, reported only, the share within one
+// diameter of the other site or of its mirror image through the centre line, and both sites of
+// every realisation.
 std::vector<VerificationResult> verify_quasi_static_agreement(const RunSettings& single_fibre,
                                                               const RunSettings& plate,
                                                               std::int64_t realisations);
