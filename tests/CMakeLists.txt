@@ -77,9 +77,11 @@ add_test(NAME h5py_reads_the_failure_file
 # (seeded, CDEM_TEST_SEED or --seed); failing realisations recorded; a realisation re-run alone;
 # another study's folder refused; the layout of study.h5; damaged records (truncated, a failed
 # checksum, not HDF5, another schema version) named by collect and run again by study, bad
-# study folders refused (part damaged). Label "study"; both presets (under the sanitizers, at
-# -O1, the parts take about 6 minutes of one core, the kills 3 of them).
-foreach(part threads shards resume mpi failure rerun refuse layout diskfull kills damaged)
+# study folders refused (part damaged); a quasi-static cell beside the explicit one through
+# `cdem study` and `cdem stats` (part quasi_static). Label "study"; both presets (under the
+# sanitizers, at -O1, the parts take about 6 minutes of one core, the kills 3 of them).
+foreach(part threads shards resume mpi failure rerun refuse layout diskfull kills damaged
+        quasi_static)
   add_test(NAME study_${part}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_study.py $<TARGET_FILE:cdem>
                    ${CMAKE_CURRENT_SOURCE_DIR}/data/study_tiny.toml

@@ -5,16 +5,18 @@ count, shard split, MPI rank count or interruption history (20 seeded kills whil
 writing a record and collecting); a damaged record is set aside, and collect merges the others
 and names it with what is wrong; bad study folders are refused; output that cannot be written
 stops the study cleanly and it resumes; a failing realisation is recorded; a realisation re-runs
-alone bit for bit; another study's folder is refused.
+alone bit for bit; another study's folder is refused; a cell with loading.solver =
+"quasi-static" runs through cdem study and cdem stats beside the explicit one.
 
 Usage: tests/check_study.py CDEM STUDY.toml WORK_DIR PART [--seed S] [--kills K]
 PART: threads | shards | resume | mpi | failure | rerun | refuse | layout | diskfull | kills |
-      damaged
+      damaged | quasi_static
 
 Two runs are compared dataset by dataset and attribute by attribute (the bytes of each array):
 every record file of the study folder and study.h5, leaving out only /provenance, the
 run_time and host columns of the tables and /study_record/timing of the records."""
 import argparse
+import json
 import os
 import random
 import shutil
@@ -239,6 +241,42 @@ def part_refuse(args):
     if "--force" not in p.stderr or "tiny" not in p.stderr:
         fail(f"refusal without a clear message: {p.stderr}")
     print("another study's folder refused:", p.stderr.strip())
+
+
+def part_quasi_static(args):
+    """A cell with loading.solver = "quasi-static" through cdem study and cdem stats: the tiny
+    study with its impossible variant swapped for the quasi-static solver, beside the explicit
+    one, on the same realisations (a few seconds)."""
+    text = open(args.study).read()
+    at = text.index('[[variant]]\nname = "impossible"')
+    toml = study_copy(args, "quasi_static.toml", [(text[at:], '[[variant]]\nname = "quasi_static"\n'
+                                                  'set = ["loading.solver=quasi-static"]\n')])
+    out = os.path.join(args.work, "quasi_static")
+    study(args.cdem, toml, out, "--threads", "2")
+    with h5py.File(os.path.join(out, "study.h5"), "r") as f:
+        cells = {}
+        for variant in ("strong", "quasi_static"):
+            t = f[f"cells/single_fibre/{variant}/realisations"]
+            status = [s.decode() for s in t["status"][()]]
+            if any(s not in ("failed", "max_strain") for s in status):
+                fail(f"the {variant} cell did not run to its end: {status}")
+            cells[variant] = t
+        seeds = [c["packing_seed"][()].tolist() for c in cells.values()]
+        if seeds[0] != seeds[1]:
+            fail(f"the two cells' realisations differ: packing seeds {seeds}")
+        q = cells["quasi_static"]["initiation_load"][()]
+        e = cells["strong"]["initiation_load"][()]
+        peak = cells["quasi_static"]["peak_load"][()]
+        if not np.all(np.isfinite(q)) or np.any(q <= 0.0) or np.any(q > peak * (1 + 1e-12)):
+            fail(f"quasi-static initiation loads {q} (peaks {peak})")
+    stats = json.loads(run([args.cdem, "stats", out, "--json"]).stdout)
+    variants = sorted(c["variant"] for c in stats["cases"])
+    if variants != ["quasi_static", "strong"]:
+        fail(f"cdem stats gives cells {variants}")
+    for c in stats["cases"]:
+        if c["n"] != len(q):
+            fail(f"cdem stats counts {c['n']} realisations of {c['variant']}, expected {len(q)}")
+    print(f"quasi-static cell through study and stats: initiation {q} against explicit {e}")
 
 
 def part_layout(args):
@@ -623,7 +661,8 @@ def main():
     ap.add_argument("study")
     ap.add_argument("work")
     ap.add_argument("part", choices=["threads", "shards", "resume", "mpi", "failure", "rerun",
-                                     "refuse", "layout", "diskfull", "kills", "damaged"])
+                                     "refuse", "layout", "diskfull", "kills", "damaged",
+                                     "quasi_static"])
     ap.add_argument("--seed", type=int, default=int(os.environ.get("CDEM_TEST_SEED", "20261216")))
     ap.add_argument("--kills", type=int, default=20)
     args = ap.parse_args()
