@@ -2,8 +2,10 @@
 # Whole failure runs of configs/cases/single_fibre.toml (10^4 disks): the quasi-static solver
 # with each linear-solver strategy and the explicit run on the same realisations
 # (bench/quasi_static_speed.cpp), into bench/results/<machine>-quasi-static.csv.
-#   bench/quasi_static_speed.sh [--seeds N] [--solvers ldlt,stale_ldlt,cg] [--no-explicit]
-# The explicit runs take about a minute each at 10^4 disks; the quasi-static ones 35-40 s.
+#   bench/quasi_static_speed.sh [--seeds N] [--repeats N] [--no-explicit]
+#       [--solvers ldlt_update,ldlt,llt,stale_ldlt,cg] [--orderings amd,nested_dissection]
+# The explicit runs take about a minute each at 10^4 disks; ldlt_update 1-4 s, ldlt and llt
+# about 18 s, stale_ldlt 24 s (bench/README.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 explicit=--explicit

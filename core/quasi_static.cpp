@@ -216,10 +216,11 @@ void NetworkStiffness::assemble(const std::vector<double>& scale,
 // The fill-reducing order.
 
 std::vector<std::int32_t> fill_reducing_disk_order(const Model& m, FillOrdering o) {
-    // Geometric nested dissection (George 1973, on the disks' reference positions): a part's
-    // disks bonded across its median cut are its separator and come after both halves, so the
-    // fill of a 2D network grows as n log n and the factorisation as n^1.5. The disk order is
-    // a pure function of the positions, the bonds and the indices (ties broken by index).
+    // On the disk graph (a disk's three DOFs share their neighbours): AMD, or geometric nested
+    // dissection (George 1973, on the disks' reference positions: a part's disks bonded across
+    // its median cut are its separator and come after both halves, so the fill of a 2D network
+    // grows as n log n and the factorisation as n^1.5). Either is a pure function of the
+    // positions, the bonds and the indices (ties broken by index).
     const Particles& p = m.particles;
     const Bonds& b = m.bonds;
     const std::size_t n = p.size();

@@ -84,21 +84,22 @@ double saw_tooth_dissipation(const SawTooth& t, double k0);
 
 // How the linear systems of the rounds are solved (bench/quasi_static_speed.sh compares them at
 // 10⁴ disks; bench/README.md has the figures):
-// - ldlt: Eigen's SimplicialLDLT on the matrix permuted by `ordering`, the pattern analysed
-//   once, refactorised every round;
+// - ldlt: Eigen's SimplicialLDLT of the matrix as NetworkStiffness numbers it (in `ordering`),
+//   the pattern analysed once, refactorised every round;
 // - llt: the same with SimplicialLLT (square roots on the diagonal instead of D);
 // - ldlt_update (the default, the fastest): the LDLᵀ factor of an earlier round's matrix K₀
 //   and the exact correction of what changed since (Sherman–Morrison–Woodbury): the rows and
-//   columns T where K differs from K₀ form K = K₀ + E Δ Eᵀ, E the columns of the identity on T,
-//   so K⁻¹b = K₀⁻¹(b − E z) with (I + Δ G) z = Δ Eᵀ K₀⁻¹ b and G = Eᵀ K₀⁻¹ E. A round breaks or
-//   softens a few bonds (the DOFs of a failed disk and its neighbours), so T grows by tens of
-//   DOFs a round; G's new columns come from forward solves L⁻¹ e_t, which touch only the path
-//   from t to the root of the elimination tree, and a solve is then one forward and one backward
-//   substitution plus |T|-sized dense work. The factor is renewed when the correction's
-//   estimated cost per round exceeds the average cost per round since the last factorisation
-//   (a deterministic count of operations, never a clock, so the same inputs give the same
-//   bytes), when the capacitance matrix I + Δ G is ill-conditioned, or when the corrected
-//   solution's residual is above `relative_residual` (then the round is solved afresh);
+//   columns T where K differs from K₀ (found by their diagonals) form K = K₀ + E Δ Eᵀ, E the
+//   columns of the identity on T, so K⁻¹b = K₀⁻¹(b − E z) with (I + Δ G) z = Δ Eᵀ K₀⁻¹ b and
+//   G = Eᵀ K₀⁻¹ E. A round breaks or softens a few bonds (the DOFs of a failed disk and its
+//   neighbours), so T grows by tens of DOFs a round; G's new columns come from forward solves
+//   L⁻¹ e_t, which touch only the path from t to the root of the elimination tree, and a solve
+//   is then one forward and one backward substitution plus |T|-sized dense work. The factor is
+//   renewed when the correction's estimated cost per round exceeds the average cost per round
+//   since the last factorisation (a deterministic count of operations, never a clock, so the
+//   same inputs give the same bytes), when the capacitance matrix I + Δ G is ill-conditioned,
+//   or when the corrected solution's residual is above `relative_residual` ‖b‖, b in the loads'
+//   units (then the round is solved afresh);
 // - cg: conjugate gradients with an incomplete Cholesky preconditioner recomputed every round,
 //   warm-started from the previous round's solution (solveWithGuess); did not converge at 10⁴;
 // - stale_ldlt: conjugate gradients preconditioned by the LDLᵀ factor of an earlier round's

@@ -270,9 +270,11 @@ TEST(QuasiStatic, BendingFailsFromTheBottomFaceAtMidSpan) {
 // The explicit run sees the same first failure as the quasi-static one, up to what the explicit
 // run adds: the RDEF check every failure.check_every steps, the inertia of the loading (0.3 % of
 // the load at the case's 40 transit times, ARCHITECTURE.md) and the nonlinear stresses (of the
-// order of the strain, 1e-3). Measured on this specimen: the quasi-static load is 1.7 % lower
-// (1.7–1.8 % over the realisations of `cdem validate quasi_static_agreement`, a systematic
-// offset not yet explained); 3 % holds it with room while catching a wrong load factor.
+// order of the strain, 1e-3). Measured on this specimen: the quasi-static load is 1.7 % lower.
+// The offset is the explicit run's loading rate: at twice loading.duration the explicit first
+// failure loads of 6 such specimens come within 0.44 % of the quasi-static ones on average
+// (3.9 % at the case's rate), while failure.check_every = 1 moves them by at most 0.05 %
+// (ARCHITECTURE.md); 3 % holds it with room while catching a wrong load factor.
 TEST(QuasiStatic, InitiationLoadAgreesWithTheExplicitRun) {
     const auto qs = cdem::run_to_failure(single_fibre("quasi-static"),
                                          cdem::build_specimen(single_fibre("quasi-static")));
