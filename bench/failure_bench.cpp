@@ -69,7 +69,7 @@ cdem::InterfaceLaw interface_law(const cdem::RunSettings& s, const cdem::Bonds& 
     double micro = 0.0;
     for (std::size_t k = 0; k < b.size(); ++k)
         if (b.family[k] == cdem::BondFamily::interface) {
-            micro = b.modulus[k];
+            micro = b.beam.modulus[k];
             break;
         }
     const double lambda = micro / (2.0 * em * ef / (em + ef));

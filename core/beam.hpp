@@ -54,16 +54,27 @@ struct BeamSection {
     double second_moment; // I
 };
 
+// The two stiffnesses MODEL.md §3's law is written in: U = ½ axial ΔL² + bending (θ_i² + θ_iθ_j
+// + θ_j²). They are what the bond store keeps for the beam loop (core/bonds.hpp), made once at
+// creation instead of E·S/L0 and 2E·I/L0 every step.
+struct BeamStiffness {
+    double axial;   // E_μ S/L0 [N/m]: N = axial ΔL
+    double bending; // 2 E_μ I/L0 [N m]: M_i = −bending (2θ_i + θ_j)
+};
+inline BeamStiffness beam_stiffness(const BeamSection& s, double length0) {
+    return {s.modulus * s.area / length0, 2.0 * s.modulus * s.second_moment / length0};
+}
+
 struct BeamResponse {
     double fx, fy;             // force on disk i; the force on j is its opposite
     double torque_i, torque_j; // torques on the disks
     double energy;             // strain energy U
     double axial;              // N, tension positive
-    double shear;              // V = 6 E I (θ_i + θ_j) / L0²
+    double shear;              // V = 6 E I (θ_i + θ_j) / L0² = 3 bending (θ_i + θ_j) / L0
     double theta_i, theta_j;   // end rotations relative to the chord
 };
 
-// dx, dy: x_j − x_i; phi_i, phi_j: current disk rotations.
+// dx, dy: x_j − x_i; phi_i, phi_j: current disk rotations; k: beam_stiffness of the beam.
 //
 // Rotations: the chord rotation Δα is the angle of the cross and dot products of the rest and
 // current chords (chord_angle), so it is exact for any angle in (−π, π]; the end rotations
@@ -72,9 +83,10 @@ struct BeamResponse {
 // Transverse force: MODEL.md §3 writes F_i = N t̂ − V n̂. Here the transverse part is V L0/L, the
 // exact −∂U/∂x_i (Δα changes by δx·n̂/L). It differs from V by the axial strain only, but makes the
 // law conservative (energy tests) and balances angular momentum exactly:
-// M_i + M_j + (x_j − x_i) × F_j = −(6EI/L0)(θ_i+θ_j) + L·V L0/L = 0.
+// M_i + M_j + (x_j − x_i) × F_j = −(6EI/L0)(θ_i+θ_j) + L·V L0/L = 0. It is computed as
+// 3 bending (θ_i+θ_j)/L, with no 1/L0: the force needs one division per bond, 1/L.
 inline BeamResponse beam_response(double dx, double dy, double phi_i, double phi_j,
-                                  const BeamRest& rest, const BeamSection& s) {
+                                  const BeamRest& rest, const BeamStiffness& k) {
     const double length = std::sqrt(dx * dx + dy * dy);
     const double inv_length = 1.0 / length;
     const double tx = dx * inv_length, ty = dy * inv_length; // t̂
@@ -87,23 +99,21 @@ inline BeamResponse beam_response(double dx, double dy, double phi_i, double phi
     const double theta_i = wrap_angle(wrap_angle(phi_i - rest.phi_i) - chord_rotation);
     const double theta_j = wrap_angle(wrap_angle(phi_j - rest.phi_j) - chord_rotation);
 
-    const double inv_l0 = 1.0 / rest.length;
-    const double stretch = length - rest.length;                                 // ΔL
-    const double axial_stiffness = s.modulus * s.area * inv_l0;                  // E S / L0
-    const double bending_stiffness = 2.0 * s.modulus * s.second_moment * inv_l0; // 2 E I / L0
+    const double stretch = length - rest.length; // ΔL
 
     BeamResponse r;
-    r.axial = axial_stiffness * stretch;
-    r.shear = 3.0 * bending_stiffness * (theta_i + theta_j) * inv_l0; // 6 E I (θi+θj)/L0²
+    r.axial = k.axial * stretch;
+    const double moment_sum = 3.0 * k.bending * (theta_i + theta_j); // 6 E I (θi+θj)/L0
+    r.shear = moment_sum / rest.length;                              // reported, not applied
     r.theta_i = theta_i;
     r.theta_j = theta_j;
-    const double transverse = r.shear * rest.length * inv_length; // V L0 / L
+    const double transverse = moment_sum * inv_length; // V L0 / L
     r.fx = r.axial * tx - transverse * nx;
     r.fy = r.axial * ty - transverse * ny;
-    r.torque_i = -bending_stiffness * (2.0 * theta_i + theta_j);
-    r.torque_j = -bending_stiffness * (theta_i + 2.0 * theta_j);
-    r.energy = 0.5 * axial_stiffness * stretch * stretch +
-               bending_stiffness * (theta_i * theta_i + theta_i * theta_j + theta_j * theta_j);
+    r.torque_i = -k.bending * (2.0 * theta_i + theta_j);
+    r.torque_j = -k.bending * (theta_i + 2.0 * theta_j);
+    r.energy = 0.5 * k.axial * stretch * stretch +
+               k.bending * (theta_i * theta_i + theta_i * theta_j + theta_j * theta_j);
     return r;
 }
 

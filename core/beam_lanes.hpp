@@ -1,7 +1,7 @@
 // bond_response (core/bond_force.hpp) for a block of consecutive bonds at once, two or four bonds
 // per SIMD register (core/lanes.hpp), giving the same bits.
 //
-// Why: beam_response is one long dependency chain per bond (a square root, two divisions, the
+// Why: beam_response is one long dependency chain per bond (a square root, a division, the
 // series of the chord angle, the end rotations, the forces): about 60 floating-point operations,
 // each waiting on the previous. Out-of-order execution overlaps only one or two bonds, because a
 // bond's waiting operations fill the scheduler, so the scalar loop runs at the chain's latency
@@ -73,7 +73,6 @@ template <bool Energy, class V>
         const V ddx = lanes::load<V>(dx + o), ddy = lanes::load<V>(dy + o);
         const V l0 = lanes::load<V>(&b.length0[k]);
         const V dir_x = lanes::load<V>(&b.dir0_x[k]), dir_y = lanes::load<V>(&b.dir0_y[k]);
-        const V modulus = lanes::load<V>(&b.modulus[k]);
         // beam_response, line by line
         const V length = lanes::sqrt(ddx * ddx + ddy * ddy);
         const V inv_length = 1.0 / length;
@@ -89,13 +88,12 @@ template <bool Energy, class V>
         const V turn_j = lanes::load<V>(phi_j + o) - lanes::load<V>(&b.phi_j0[k]);
         const V theta_i = turn_i - chord_rotation;
         const V theta_j = turn_j - chord_rotation;
-        const V inv_l0 = 1.0 / l0;
         const V stretch = length - l0;
-        const V axial_stiffness = modulus * lanes::load<V>(&b.area[k]) * inv_l0;
-        const V bending_stiffness = 2.0 * modulus * lanes::load<V>(&b.second_moment[k]) * inv_l0;
+        const V axial_stiffness = lanes::load<V>(&b.axial_stiffness[k]);
+        const V bending_stiffness = lanes::load<V>(&b.bending_stiffness[k]);
         const V axial = axial_stiffness * stretch;
-        const V shear = 3.0 * bending_stiffness * (theta_i + theta_j) * inv_l0;
-        const V transverse = shear * l0 * inv_length;
+        const V moment_sum = 3.0 * bending_stiffness * (theta_i + theta_j);
+        const V transverse = moment_sum * inv_length;
         lanes::store(out.fx + o, axial * tx - transverse * nx);
         lanes::store(out.fy + o, axial * ty - transverse * ny);
         lanes::store(out.torque_i + o, -bending_stiffness * (2.0 * theta_i + theta_j));

@@ -14,8 +14,8 @@ namespace cdem {
 inline BeamResponse bond_response(const Bonds& b, const Particles& p, std::size_t k) {
     const std::int32_t i = b.i[k], j = b.j[k];
     const BeamRest rest{b.length0[k], b.dir0_x[k], b.dir0_y[k], b.phi_i0[k], b.phi_j0[k]};
-    const BeamSection section{b.modulus[k], b.area[k], b.second_moment[k]};
-    return beam_response(p.x[j] - p.x[i], p.y[j] - p.y[i], p.phi[i], p.phi[j], rest, section);
+    const BeamStiffness stiffness{b.axial_stiffness[k], b.bending_stiffness[k]};
+    return beam_response(p.x[j] - p.x[i], p.y[j] - p.y[i], p.phi[i], p.phi[j], rest, stiffness);
 }
 
 } // namespace cdem

@@ -92,6 +92,8 @@ void add_beams(const Particles& p, const std::vector<Pair>& pairs, const FamilyM
         const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
         const double length = std::sqrt(dx * dx + dy * dy);
         const auto section = circular_section(material.radius_ratio, p.radius[i], p.radius[j]);
+        const BeamSection beam{material.modulus, section.area, section.second_moment};
+        const BeamStiffness stiffness = beam_stiffness(beam, length); // as set_beam makes them
         bonds.i.push_back(i);
         bonds.j.push_back(j);
         bonds.length0.push_back(length);
@@ -99,9 +101,11 @@ void add_beams(const Particles& p, const std::vector<Pair>& pairs, const FamilyM
         bonds.dir0_y.push_back(dy / length);
         bonds.phi_i0.push_back(p.phi[i]);
         bonds.phi_j0.push_back(p.phi[j]);
-        bonds.area.push_back(section.area);
-        bonds.second_moment.push_back(section.second_moment);
-        bonds.modulus.push_back(material.modulus);
+        bonds.axial_stiffness.push_back(stiffness.axial);
+        bonds.bending_stiffness.push_back(stiffness.bending);
+        bonds.beam.modulus.push_back(beam.modulus);
+        bonds.beam.area.push_back(beam.area);
+        bonds.beam.second_moment.push_back(beam.second_moment);
         bonds.state.push_back(BondState::intact);
         bonds.family.push_back(family);
         bonds.damage.push_back(0.0);

@@ -52,9 +52,7 @@ void set_beams(Bonds& b, const Particles& p, double modulus, double radius_ratio
         const auto section =
             circular_section(radius_ratio, p.radius[static_cast<std::size_t>(b.i[k])],
                              p.radius[static_cast<std::size_t>(b.j[k])]);
-        b.area[k] = section.area;
-        b.second_moment[k] = section.second_moment;
-        b.modulus[k] = modulus;
+        set_beam(b, k, {modulus, section.area, section.second_moment});
     }
 }
 

@@ -16,7 +16,7 @@ double mean_axial_stiffness(const Bonds& b) {
     for (std::size_t k = 0; k < b.size(); ++k) {
         if (b.state[k] != BondState::intact)
             continue;
-        sum += b.modulus[k] * b.area[k] / b.length0[k];
+        sum += b.axial_stiffness[k]; // E S/L0
         ++n;
     }
     return n ? sum / static_cast<double>(n) : 0.0;

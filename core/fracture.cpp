@@ -47,7 +47,7 @@ InterfaceLaw interface_law_in_beam_units(const RunSettings& s, const Bonds& b) {
     double micro = 0.0;
     for (std::size_t k = 0; k < b.size(); ++k)
         if (b.family[k] == BondFamily::interface) {
-            micro = b.modulus[k];
+            micro = b.beam.modulus[k];
             break;
         }
     const double lambda = micro / macro;

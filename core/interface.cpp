@@ -233,14 +233,14 @@ void validate_interface_law(const InterfaceLaw& law, const Bonds& b) {
         std::ostringstream s;
         s.precision(6);
         s << e << " [bond " << k << ", disks " << b.i[k] << "–" << b.j[k]
-          << ", L0 = " << b.length0[k] << " m, E_int = " << b.modulus[k] << " Pa";
+          << ", L0 = " << b.length0[k] << " m, E_int = " << b.beam.modulus[k] << " Pa";
         const InterfaceCurve c = interface_curve(law, interface_stiffness(b, k));
         if (!(c.failure > c.onset))
             s << ": with this E_int the law needs L0 < 2 E_int G_c/σ_c² = "
-              << 2.0 * b.modulus[k] * l0_factor << " m";
+              << 2.0 * b.beam.modulus[k] * l0_factor << " m";
         else if (!std::isfinite(c.failure))
             s << ": with this E_int the law needs L0 > E_int G_c/(σ_c² (1/(1 − D_b) − ½)) = "
-              << b.modulus[k] * l0_factor / (1.0 / (1.0 - law.break_damage) - 0.5) << " m";
+              << b.beam.modulus[k] * l0_factor / (1.0 / (1.0 - law.break_damage) - 0.5) << " m";
         s << "]";
         throw std::invalid_argument(s.str());
     };
@@ -259,7 +259,7 @@ namespace {
     std::ostringstream s;
     s.precision(6);
     s << e << " [bond " << k << ", disks " << b.i[k] << "–" << b.j[k] << ", L0 = " << b.length0[k]
-      << " m, E_int = " << b.modulus[k] << " Pa]";
+      << " m, E_int = " << b.beam.modulus[k] << " Pa]";
     throw std::invalid_argument(s.str());
 }
 
@@ -280,8 +280,7 @@ std::size_t interface_loop(Bonds& b, Particles& p, const InterfaceLaw& law, std:
         const std::int32_t i = b.i[k], j = b.j[k];
         const BeamResponse r = bond_response(b, p, k);
         const double l0 = b.length0[k];
-        const double axial_stiffness = b.modulus[k] * b.area[k] / l0;   // E S/L0: N = it × ΔL
-        const double normal = std::max(r.axial, 0.0) / axial_stiffness; // δ_n = ⟨ΔL⟩₊
+        const double normal = std::max(r.axial, 0.0) / b.axial_stiffness[k];  // δ_n = ⟨ΔL⟩₊
         const double tangential = 0.5 * l0 * std::abs(r.theta_i + r.theta_j); // δ_t
         const double opening = std::sqrt(normal * normal + beta2 * tangential * tangential);
 

@@ -119,7 +119,7 @@ InterfaceCurve interface_curve(const InterfaceLaw& law, double k0);
 
 // k_0 = E_int/L0 of bond k [Pa/m].
 inline double interface_stiffness(const Bonds& b, std::size_t k) {
-    return b.modulus[k] / b.length0[k];
+    return b.beam.modulus[k] / b.length0[k];
 }
 
 // A_∞: the area of the whole, uncut envelope [J/m²] (exponential ½σ_c δ_0 + σ_c (δ_f − δ_0),

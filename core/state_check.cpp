@@ -68,20 +68,23 @@ void check_particles(const Particles& p, Findings& f) {
 
 void check_bonds(const Bonds& b, std::size_t disks, Findings& f) {
     const std::size_t n = b.size();
-    const std::pair<const char*, std::size_t> sizes[] = {{"j", b.j.size()},
-                                                         {"length0", b.length0.size()},
-                                                         {"dir0_x", b.dir0_x.size()},
-                                                         {"dir0_y", b.dir0_y.size()},
-                                                         {"phi_i0", b.phi_i0.size()},
-                                                         {"phi_j0", b.phi_j0.size()},
-                                                         {"area", b.area.size()},
-                                                         {"second_moment", b.second_moment.size()},
-                                                         {"modulus", b.modulus.size()},
-                                                         {"state", b.state.size()},
-                                                         {"family", b.family.size()},
-                                                         {"damage", b.damage.size()},
-                                                         {"kappa", b.kappa.size()},
-                                                         {"dissipated", b.dissipated.size()}};
+    const std::pair<const char*, std::size_t> sizes[] = {
+        {"j", b.j.size()},
+        {"length0", b.length0.size()},
+        {"dir0_x", b.dir0_x.size()},
+        {"dir0_y", b.dir0_y.size()},
+        {"phi_i0", b.phi_i0.size()},
+        {"phi_j0", b.phi_j0.size()},
+        {"axial_stiffness", b.axial_stiffness.size()},
+        {"bending_stiffness", b.bending_stiffness.size()},
+        {"beam.modulus", b.beam.modulus.size()},
+        {"beam.area", b.beam.area.size()},
+        {"beam.second_moment", b.beam.second_moment.size()},
+        {"state", b.state.size()},
+        {"family", b.family.size()},
+        {"damage", b.damage.size()},
+        {"kappa", b.kappa.size()},
+        {"dissipated", b.dissipated.size()}};
     for (const auto& [name, size] : sizes)
         if (size != n) {
             f.add("bond array ", name, " has ", size, " entries, the store ", n);
@@ -91,10 +94,18 @@ void check_bonds(const Bonds& b, std::size_t disks, Findings& f) {
         const std::int32_t i = b.i[k], j = b.j[k];
         if (i < 0 || j < 0 || static_cast<std::size_t>(j) >= disks || i >= j)
             f.add("bond ", k, ": endpoints ", i, ", ", j, " (need 0 <= i < j < ", disks, ")");
-        if (!finite_positive(b.length0[k]) || !finite_positive(b.area[k]) ||
-            !finite_positive(b.second_moment[k]) || !finite_positive(b.modulus[k]))
-            f.add("bond ", k, ": L0 ", b.length0[k], ", S ", b.area[k], ", I ", b.second_moment[k],
-                  ", E ", b.modulus[k], " (each must be finite and positive)");
+        const BeamSection beam{b.beam.modulus[k], b.beam.area[k], b.beam.second_moment[k]};
+        if (!finite_positive(b.length0[k]) || !finite_positive(beam.area) ||
+            !finite_positive(beam.second_moment) || !finite_positive(beam.modulus))
+            f.add("bond ", k, ": L0 ", b.length0[k], ", S ", beam.area, ", I ", beam.second_moment,
+                  ", E ", beam.modulus, " (each must be finite and positive)");
+        // The loop reads the stiffnesses, the interface law E and S: the same beam only if the
+        // stiffnesses are exactly those set_beam makes (core/bonds.hpp).
+        const BeamStiffness made = beam_stiffness(beam, b.length0[k]);
+        if (!(b.axial_stiffness[k] == made.axial) || !(b.bending_stiffness[k] == made.bending))
+            f.add("bond ", k, ": stiffnesses ", b.axial_stiffness[k], " N/m, ",
+                  b.bending_stiffness[k], " N m are not E S/L0 = ", made.axial,
+                  ", 2 E I/L0 = ", made.bending, " of its E, S, I and L0");
         if (b.state[k] != BondState::intact && b.state[k] != BondState::broken)
             f.add("bond ", k, ": state ", static_cast<int>(b.state[k]), " is not 0 or 1");
         if (b.family[k] != BondFamily::matrix && b.family[k] != BondFamily::fibre &&
@@ -122,8 +133,10 @@ Bonds intact_only(const Bonds& b) {
     keep(out.i, b.i), keep(out.j, b.j), keep(out.length0, b.length0);
     keep(out.dir0_x, b.dir0_x), keep(out.dir0_y, b.dir0_y);
     keep(out.phi_i0, b.phi_i0), keep(out.phi_j0, b.phi_j0);
-    keep(out.area, b.area), keep(out.second_moment, b.second_moment);
-    keep(out.modulus, b.modulus), keep(out.state, b.state), keep(out.family, b.family);
+    keep(out.axial_stiffness, b.axial_stiffness), keep(out.bending_stiffness, b.bending_stiffness);
+    keep(out.beam.modulus, b.beam.modulus), keep(out.beam.area, b.beam.area);
+    keep(out.beam.second_moment, b.beam.second_moment);
+    keep(out.state, b.state), keep(out.family, b.family);
     keep(out.damage, b.damage), keep(out.kappa, b.kappa), keep(out.dissipated, b.dissipated);
     return out;
 }

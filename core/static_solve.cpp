@@ -22,12 +22,11 @@ using Triplets = std::vector<Eigen::Triplet<double>>;
 } // namespace
 
 // U = ½ (ES/L0) ΔL² + (2EI/L0)(θ_i² + θ_iθ_j + θ_j²) with Δα ≈ (v_j − v_i)/L0 in the chord frame,
-// rotated to global coordinates.
+// rotated to global coordinates. In the store's stiffnesses a = ES/L0 and k_b = 2EI/L0:
+// 12EI/L0³ = 6k_b/L0², 6EI/L0² = 3k_b/L0, 4EI/L0 = 2k_b, 2EI/L0 = k_b.
 Eigen::Matrix<double, 6, 6> beam_tangent_stiffness(const Bonds& b, std::size_t k) {
-    const double L = b.length0[k], E = b.modulus[k];
-    const double a = E * b.area[k] / L, EI = E * b.second_moment[k];
-    const double b12 = 12.0 * EI / (L * L * L), b6 = 6.0 * EI / (L * L), b4 = 4.0 * EI / L,
-                 b2 = 2.0 * EI / L;
+    const double L = b.length0[k], a = b.axial_stiffness[k], kb = b.bending_stiffness[k];
+    const double b12 = 6.0 * kb / (L * L), b6 = 3.0 * kb / L, b4 = 2.0 * kb, b2 = kb;
     Eigen::Matrix<double, 6, 6> local;
     // (u_i, v_i, θ_i, u_j, v_j, θ_j): axial, transverse, rotation
     local << a, 0, 0, -a, 0, 0,    //

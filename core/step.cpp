@@ -349,8 +349,8 @@ double stable_time_step(const Particles& p, const Bonds& b, double safety) {
         if (b.state[k] != BondState::intact)
             continue;
         const std::int32_t i = b.i[k], j = b.j[k];
-        const double k_axial = b.modulus[k] * b.area[k] / b.length0[k];
-        const double k_rotation = 4.0 * b.modulus[k] * b.second_moment[k] / b.length0[k];
+        const double k_axial = b.axial_stiffness[k];            // E S/L0
+        const double k_rotation = 2.0 * b.bending_stiffness[k]; // 4 E I/L0
         const double m = std::min(p.mass[i], p.mass[j]);
         const double J = std::min(p.inertia[i], p.inertia[j]);
         bound = std::min({bound, std::sqrt(m / k_axial), std::sqrt(J / k_rotation)});

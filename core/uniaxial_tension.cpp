@@ -33,8 +33,8 @@ AffineEstimate affine_estimate(const Particles& p, const Bonds& b, double area, 
         if (b.state[k] != BondState::intact)
             continue;
         const double L = b.length0[k], cs = b.dir0_x[k], sn = b.dir0_y[k];
-        const double k_axial = b.modulus[k] * b.area[k] / L;
-        const double k_shear = 12.0 * b.modulus[k] * b.second_moment[k] / (L * L * L);
+        const double k_axial = b.axial_stiffness[k];                   // E S/L
+        const double k_shear = 6.0 * b.bending_stiffness[k] / (L * L); // 12 E I/L³
         // With n = (cos, sin) and t = (−sin, cos), the bond's axial strain n·ε·n and chord
         // rotation t·ε·n are a·(ε_xx, ε_yy, γ) and rot·(ε_xx, ε_yy, γ); the beam's energy is
         // ½ L² (k_axial (a·ε)² + k_shear (rot·ε)²) with both disks unrotated.

@@ -51,7 +51,7 @@ VerificationResult verify_cantilever() {
     m.boundaries.push_back({"clamp", {0}, dof::all, {}});
     hold(m.boundaries[0], m.particles);
     const double length = 2.0 * radius * (disks - 1);
-    const double I = m.bonds.second_moment[0];
+    const double I = m.bonds.beam.second_moment[0];
     // Tip deflection of 1e-5 L: geometric non-linearity enters at (1e-5)², far below the tolerance.
     const double reference = 1e-5 * length;
     const double force = reference * 3.0 * modulus * I / (length * length * length);
@@ -364,7 +364,7 @@ VerificationResult verify_ddzm_bond(const std::string& softening) {
                            softening == "bilinear" ? Softening::bilinear : Softening::exponential,
                            0.99};
     validate_interface_law(law, m.bonds);
-    const double delta0 = law.strength * m.bonds.length0[0] / m.bonds.modulus[0];
+    const double delta0 = law.strength * m.bonds.length0[0] / m.bonds.beam.modulus[0];
     std::vector<InterfaceEvent> events;
     double work = 0.0, previous = 0.0, opening = 0.0;
     const double step = delta0 / 400.0;
@@ -377,7 +377,7 @@ VerificationResult verify_ddzm_bond(const std::string& softening) {
         work += 0.5 * (previous + force) * step;
         previous = force;
     }
-    const double expected = law.fracture_energy * m.bonds.area[0];
+    const double expected = law.fracture_energy * m.bonds.beam.area[0];
     return judged("ddzm_bond." + softening, "work to break over G_c S [-]", work / expected, 1.0,
                   0.02);
 }

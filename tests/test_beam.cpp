@@ -42,7 +42,8 @@ constexpr double pi = std::numbers::pi;
 using Coords = std::array<double, 6>;
 
 BeamResponse respond(const Coords& q, const BeamRest& rest, const BeamSection& s) {
-    return cdem::beam_response(q[3] - q[0], q[4] - q[1], q[2], q[5], rest, s);
+    return cdem::beam_response(q[3] - q[0], q[4] - q[1], q[2], q[5], rest,
+                               cdem::beam_stiffness(s, rest.length));
 }
 
 // The generalised forces the law claims, −∂U/∂q in the order of Coords: F_j = −F_i.
@@ -336,7 +337,7 @@ TEST(BeamBalance, AccumulatedForcesOfATwoDiskBondSumToZero) {
         EXPECT_EQ(p.fx[0] + p.fx[1], 0.0);
         EXPECT_EQ(p.fy[0] + p.fy[1], 0.0);
         const BeamRest rest{b.length0[0], b.dir0_x[0], b.dir0_y[0], b.phi_i0[0], b.phi_j0[0]};
-        const BeamSection s{b.modulus[0], b.area[0], b.second_moment[0]};
+        const cdem::BeamStiffness s{b.axial_stiffness[0], b.bending_stiffness[0]};
         const BeamResponse r =
             cdem::beam_response(p.x[1] - p.x[0], p.y[1] - p.y[0], p.phi[0], p.phi[1], rest, s);
         EXPECT_EQ(p.fx[0], r.fx);
@@ -380,7 +381,7 @@ TEST(BeamSymmetry, SwappingEndsGivesTheSamePhysics) {
         auto response_of = [&](std::size_t k) {
             const std::int32_t i = b.i[k], j = b.j[k];
             const BeamRest rest{b.length0[k], b.dir0_x[k], b.dir0_y[k], b.phi_i0[k], b.phi_j0[k]};
-            const BeamSection sec{b.modulus[k], b.area[k], b.second_moment[k]};
+            const cdem::BeamStiffness sec{b.axial_stiffness[k], b.bending_stiffness[k]};
             return cdem::beam_response(p.x[j] - p.x[i], p.y[j] - p.y[i], p.phi[i], p.phi[j], rest,
                                        sec);
         };
@@ -437,6 +438,9 @@ TEST(BeamClosedForm, MatchesModelSection3) {
          0.5 * ka * dl * dl + kb * (4.0 - 1.0 + 0.25) * th * th},
     };
     const BeamSection section{E, S, I};
+    const cdem::BeamStiffness made = cdem::beam_stiffness(section, L0);
+    EXPECT_EQ(made.axial, ka);
+    EXPECT_EQ(made.bending, kb);
     for (const auto& t : table) {
         SCOPED_TRACE(t.name);
         const BeamRest rest{L0, std::cos(t.alpha0), std::sin(t.alpha0), 0.3, -0.2};
@@ -466,8 +470,8 @@ TEST(BeamClosedForm, TensionPullsTheDisksTogether) {
     const BeamSection s = section_of(370e9, 0.8, 1e-3);
     const BeamRest rest{2e-3, 0.6, 0.8, 0.0, 0.0};
     const double dl = 1e-6;
-    const BeamResponse r =
-        cdem::beam_response(0.6 * (2e-3 + dl), 0.8 * (2e-3 + dl), 0.0, 0.0, rest, s);
+    const BeamResponse r = cdem::beam_response(0.6 * (2e-3 + dl), 0.8 * (2e-3 + dl), 0.0, 0.0, rest,
+                                               cdem::beam_stiffness(s, rest.length));
     const double n = 370e9 * s.area * dl / 2e-3;
     EXPECT_NEAR(r.axial, n, 1e-9 * n);
     EXPECT_NEAR(r.fx, 0.6 * n, 1e-9 * n); // on i, towards j
@@ -501,7 +505,7 @@ TEST(BeamWrap, RigidRotationByManyTurnsGivesNoStrain) {
     for (const double turns : {2.6, 3.0, 7.25, -4.4, 100.1, -1000.3}) {
         const double a = turns * 2.0 * pi + 0.3;
         const BeamResponse r =
-            cdem::beam_response(std::cos(a), std::sin(a), a, a, {1, 1, 0, 0, 0}, {1, 1, 0.1});
+            cdem::beam_response(std::cos(a), std::sin(a), a, a, {1, 1, 0, 0, 0}, {1, 0.2});
         EXPECT_NEAR(r.theta_i, 0.0, 1e-9) << turns;
         EXPECT_NEAR(r.theta_j, 0.0, 1e-9) << turns;
         EXPECT_NEAR(r.energy, 0.0, 1e-15) << turns;

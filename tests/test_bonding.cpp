@@ -232,8 +232,8 @@ TEST(AddBeams, StoresRestStateAndCircularSection) {
     cdem::add_beams(p, {pairs.front()}, material, b);
     cdem::add_beams(p, pairs, material, b);
     ASSERT_EQ(b.size(), pairs.size() + 1);
-    for (auto* v : {&b.length0, &b.dir0_x, &b.dir0_y, &b.phi_i0, &b.phi_j0, &b.area,
-                    &b.second_moment, &b.modulus})
+    for (auto* v : {&b.length0, &b.dir0_x, &b.dir0_y, &b.phi_i0, &b.phi_j0, &b.axial_stiffness,
+                    &b.bending_stiffness, &b.beam.area, &b.beam.second_moment, &b.beam.modulus})
         ASSERT_EQ(v->size(), b.size());
     ASSERT_EQ(b.j.size(), b.size());
     ASSERT_EQ(b.state.size(), b.size());
@@ -252,10 +252,18 @@ TEST(AddBeams, StoresRestStateAndCircularSection) {
         EXPECT_EQ(b.phi_j0[k], p.phi[j]);
         // MODEL.md §3: r_μ = r̃_μ (R_i + R_j)/2, S = π r_μ², I = π r_μ⁴/4.
         const double r = 0.7 * 0.5 * (p.radius[i] + p.radius[j]);
-        EXPECT_NEAR(b.area[k], pi * r * r, 1e-14 * pi * r * r);
-        EXPECT_NEAR(b.second_moment[k], 0.25 * pi * std::pow(r, 4),
-                    1e-14 * 0.25 * pi * std::pow(r, 4));
-        EXPECT_EQ(b.modulus[k], 370e9);
+        const double S = pi * r * r, I = 0.25 * pi * std::pow(r, 4);
+        EXPECT_NEAR(b.beam.area[k], S, 1e-14 * S);
+        EXPECT_NEAR(b.beam.second_moment[k], I, 1e-14 * I);
+        EXPECT_EQ(b.beam.modulus[k], 370e9);
+        // The law's stiffnesses, E S/L0 and 2 E I/L0, exactly as set_beam makes them.
+        EXPECT_NEAR(b.axial_stiffness[k], 370e9 * S / distance, 1e-14 * 370e9 * S / distance);
+        EXPECT_NEAR(b.bending_stiffness[k], 2.0 * 370e9 * I / distance,
+                    1e-14 * 2.0 * 370e9 * I / distance);
+        const cdem::BeamStiffness made = cdem::beam_stiffness(
+            {b.beam.modulus[k], b.beam.area[k], b.beam.second_moment[k]}, b.length0[k]);
+        EXPECT_EQ(b.axial_stiffness[k], made.axial);
+        EXPECT_EQ(b.bending_stiffness[k], made.bending);
         EXPECT_EQ(b.state[k], cdem::BondState::intact);
     }
 }

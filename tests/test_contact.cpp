@@ -266,7 +266,7 @@ TEST(ContactLaw, MeanAxialStiffnessOfTheIntactBonds) {
     cdem::add_beams(p, cdem::close_pairs(p, 0.01 * radius), {2e9, 0.5}, b);
     const double r = 0.5 * radius;
     EXPECT_NEAR(cdem::mean_axial_stiffness(b), 2e9 * pi * r * r / (2.0 * radius), 1e-6);
-    b.modulus[0] = 4e9;
+    cdem::set_beam(b, 0, {4e9, b.beam.area[0], b.beam.second_moment[0]});
     b.state[1] = cdem::BondState::broken;
     const double n = static_cast<double>(b.size() - 1);
     EXPECT_NEAR(cdem::mean_axial_stiffness(b), 2e9 * pi * r * r / (2.0 * radius) * (n + 1.0) / n,

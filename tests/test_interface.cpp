@@ -61,7 +61,7 @@ struct Pair {
     }
     [[nodiscard]] double l0() const { return b.length0[0]; }
     [[nodiscard]] double k0() const { return cdem::interface_stiffness(b, 0); }
-    [[nodiscard]] double axial_stiffness() const { return b.modulus[0] * b.area[0] / l0(); }
+    [[nodiscard]] double axial_stiffness() const { return b.axial_stiffness[0]; }
     [[nodiscard]] InterfaceCurve curve(const InterfaceLaw& law) const {
         return cdem::interface_curve(law, k0());
     }
@@ -132,7 +132,7 @@ TEST(InterfaceEnergy, MonotonicOpeningDissipatesFractureEnergyTimesSection) {
             const Pair pair;
             cdem::validate_interface_law(law, pair.b);
             const InterfaceCurve c = pair.curve(law);
-            const double section = pair.b.area[0];
+            const double section = pair.b.beam.area[0];
             const Opening o = open_to_break(law, c.onset / 200.0);
 
             // The break comes at the first increment past κ_b (D(κ_b) = break_damage).
@@ -364,8 +364,8 @@ TEST(InterfaceUnloading, UnloadAndReloadOnTheDamagedSecant) {
         pair.set(1.05 * peak, law, events);
         EXPECT_GT(pair.b.damage[0], damage);
         EXPECT_NEAR(pair.holding_force(),
-                    pair.b.area[0] * cdem::interface_traction(c, pair.b.kappa[0]),
-                    1e-9 * strength * pair.b.area[0]);
+                    pair.b.beam.area[0] * cdem::interface_traction(c, pair.b.kappa[0]),
+                    1e-9 * strength * pair.b.beam.area[0]);
         EXPECT_EQ(events.size(), 1u); // no second onset
     }
 }
@@ -500,8 +500,8 @@ TEST(InterfaceOnset, DamageStartsExactlyAtDeltaZero) {
         pair.set(c.onset * (1.0 - eps), law, events);
         EXPECT_EQ(pair.b.damage[0], 0.0);
         EXPECT_TRUE(events.empty());
-        EXPECT_NEAR(pair.holding_force(), strength * pair.b.area[0],
-                    1e-8 * strength * pair.b.area[0]);
+        EXPECT_NEAR(pair.holding_force(), strength * pair.b.beam.area[0],
+                    1e-8 * strength * pair.b.beam.area[0]);
         pair.set(c.onset * (1.0 + eps), law, events, 0.0, 0.0, 42);
         EXPECT_GT(pair.b.damage[0], 0.0);
         EXPECT_LT(pair.b.damage[0], 1e-7);
@@ -736,7 +736,7 @@ double work_balance_error(const InterfaceLaw& law, bool proportional, int steps)
         const double dissipated = cdem::interface_dissipated_energy(pair.b);
         if (n % (steps / 8) == 0 || pair.b.state[0] == cdem::BondState::broken) {
             EXPECT_NEAR(stored + dissipated, work,
-                        2e-3 * std::max(work, 1e-3 * c.energy * pair.b.area[0]))
+                        2e-3 * std::max(work, 1e-3 * c.energy * pair.b.beam.area[0]))
                 << "step " << n << " of " << steps << (proportional ? " proportional" : "");
         }
         if (pair.b.state[0] == cdem::BondState::broken)
@@ -775,9 +775,9 @@ TEST(InterfaceEnergy, PureShearDissipatesTheBendingShareOfFractureEnergy) {
         ASSERT_EQ(pair.b.state[0], cdem::BondState::broken);
         const double ratio = 3.0 * radius_ratio * radius_ratio / (4.0 * beta * beta);
         const double expected =
-            ratio * pair.b.area[0] * cdem::interface_envelope_work(c, pair.b.kappa[0]);
+            ratio * pair.b.beam.area[0] * cdem::interface_envelope_work(c, pair.b.kappa[0]);
         std::printf("[ shear    ] β = %.1f: dissipated / (G_c S) = %.4f, 3 r̃²/(4β²) = %.4f\n", beta,
-                    pair.b.dissipated[0] / (fracture_energy * pair.b.area[0]), ratio);
+                    pair.b.dissipated[0] / (fracture_energy * pair.b.beam.area[0]), ratio);
         EXPECT_NEAR(pair.b.dissipated[0] / expected, 1.0, 1e-6) << beta;
     }
 }
@@ -825,7 +825,8 @@ TEST(InterfaceValidation, SnapBackIsRejectedWithTheNumbers) {
         EXPECT_EQ(cdem::interface_law_error(law, k0), "");
         EXPECT_NO_THROW(cdem::validate_interface_law(law, pair.b));
         const Opening o = open_to_break(law, cdem::interface_curve(law, k0).onset / 2000.0);
-        EXPECT_NEAR(o.dissipated / (law.fracture_energy * pair.b.area[0]), 1.0, 0.02) << name(s);
+        EXPECT_NEAR(o.dissipated / (law.fracture_energy * pair.b.beam.area[0]), 1.0, 0.02)
+            << name(s);
     }
     EXPECT_NO_THROW(cdem::validate_interface_law(weak_law(Softening::exponential), Pair().b));
 }
@@ -927,7 +928,7 @@ TEST(InterfaceValidation, FractureEnergyOutOfReachBeforeTheBreakIsRejected) {
             const InterfaceCurve c = cdem::interface_curve(law, k0);
             EXPECT_GT(c.failure, 10.0 * c.onset / (1.0 - break_damage)) << name(s);
             const Opening o = open_to_break(law, c.onset / 200.0);
-            const double error = o.dissipated / (law.fracture_energy * pair.b.area[0]) - 1.0;
+            const double error = o.dissipated / (law.fracture_energy * pair.b.beam.area[0]) - 1.0;
             EXPECT_LT(std::abs(error), 1e-3) << name(s) << " " << break_damage;
             EXPECT_LE(o.kappa, c.onset / (1.0 - break_damage) + c.onset / 200.0) << name(s);
         }

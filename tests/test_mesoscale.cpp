@@ -89,8 +89,8 @@ TEST(Mesoscale, UniformlyStrainedLatticeCellsCarryTheContinuumStress) {
     const double exx = 2e-7;
     for (std::size_t k = 0; k < p.size(); ++k)
         p.x[k] = p.x0[k] * (1.0 + exx);
-    const double ka = E * b.area[0] / (2.0 * R),
-                 ks = 12.0 * E * b.second_moment[0] / std::pow(2.0 * R, 3);
+    const double ka = E * b.beam.area[0] / (2.0 * R),
+                 ks = 12.0 * E * b.beam.second_moment[0] / std::pow(2.0 * R, 3);
     const double lambda = std::sqrt(3.0) / 4.0 * (ka - ks), mu = std::sqrt(3.0) / 4.0 * (ka + ks);
     const double expected = (lambda + 2.0 * mu) * exx;
     const double pitch = std::sqrt(3.0) * R, h = 8.0 * pitch;

@@ -69,7 +69,7 @@ TEST_F(PackingFile, RoundTripIsExact) {
         cdem::specimen_from_disks(loaded.particles, specimen_->box, loaded.pairs, *settings_);
     EXPECT_EQ(again.particles.mass, p.mass);
     EXPECT_EQ(again.particles.inertia, p.inertia);
-    EXPECT_EQ(again.bonds.modulus, specimen_->bonds.modulus); // interface beams included
+    EXPECT_EQ(again.bonds.beam.modulus, specimen_->bonds.beam.modulus); // interface beams included
     ASSERT_EQ(loaded.pairs.size(), specimen_->bonds.size());
     for (std::size_t k = 0; k < loaded.pairs.size(); ++k) {
         EXPECT_EQ(loaded.pairs[k].first, specimen_->bonds.i[k]);
@@ -85,7 +85,9 @@ TEST_F(PackingFile, ASpecimenFromTheFileHasTheSameBeams) {
         loaded.particles, {0, 0, loaded.width, loaded.height}, loaded.pairs, *settings_);
     EXPECT_EQ(again.bonds.length0, specimen_->bonds.length0);
     EXPECT_EQ(again.bonds.family, specimen_->bonds.family);
-    EXPECT_EQ(again.bonds.area, specimen_->bonds.area);
+    EXPECT_EQ(again.bonds.beam.area, specimen_->bonds.beam.area);
+    EXPECT_EQ(again.bonds.axial_stiffness, specimen_->bonds.axial_stiffness);
+    EXPECT_EQ(again.bonds.bending_stiffness, specimen_->bonds.bending_stiffness);
 }
 
 TEST_F(PackingFile, TruncatedFileIsRefused) {

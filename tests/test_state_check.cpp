@@ -76,10 +76,16 @@ TEST(StateCheck, CatchesEachKindOfCorruption) {
         m.bonds.j[3] = n + 4;
         m.bonds.damage[4] = 2.0;
         m.bonds.length0[6] = 0.0;
+        // the stiffnesses the loop reads no longer those of E, S, I, L0: one ulp, or E changed
+        // without them
+        m.bonds.bending_stiffness[8] = std::nextafter(m.bonds.bending_stiffness[8], 0.0);
+        m.bonds.beam.modulus[9] *= 2.0;
         const auto found = cdem::check_state(m);
         EXPECT_TRUE(mentions(found, "bond 3: endpoints")) << found.front();
         EXPECT_TRUE(mentions(found, "bond 4: damage 2"));
         EXPECT_TRUE(mentions(found, "bond 6: L0 0"));
+        EXPECT_TRUE(mentions(found, "bond 8: stiffnesses"));
+        EXPECT_TRUE(mentions(found, "bond 9: stiffnesses"));
     }
     {
         cdem::Model m = r.final_state;

@@ -77,7 +77,7 @@ TEST(StaticSolve, CantileverTipDeflectionIsTheClosedForm) {
     cdem::add_beams(m.particles, pairs, {E, 0.5}, m.bonds);
     m.boundaries.push_back({"clamp", {0}, cdem::dof::all, {}});
     cdem::hold(m.boundaries[0], m.particles);
-    const double length = 2.0 * R * (disks - 1), I = m.bonds.second_moment[0];
+    const double length = 2.0 * R * (disks - 1), I = m.bonds.beam.second_moment[0];
     const double deflection = 1e-4 * length;
     const double force = deflection * 3.0 * E * I / (length * length * length);
     m.loads.push_back({disks - 1, 0.0, force, 0.0});

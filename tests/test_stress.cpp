@@ -40,7 +40,7 @@ TEST(ParticleStress, StretchedPairGivesTensionAlongTheBond) {
     const double phi = 0.5;
     const auto s = cdem::particle_stresses(p, b, thickness, phi);
     const double volume = std::numbers::pi * R * R / phi * thickness;
-    const double N = E * b.area[0] * stretch / (2.0 * R);
+    const double N = E * b.beam.area[0] * stretch / (2.0 * R);
     for (int d : {0, 1}) {
         EXPECT_NEAR(s.xx[d], (2.0 * R + stretch) * N / (2.0 * volume), 1e-9 * s.xx[d]) << d;
         EXPECT_GT(s.xx[d], 0.0); // tension positive
@@ -88,8 +88,8 @@ TEST(ParticleStress, InteriorOfAUniformlyStrainedLatticeHasTheContinuumStress) {
     }
     const double phi = std::numbers::pi / (2.0 * std::sqrt(3.0));
     const auto s = cdem::particle_stresses(p, b, thickness, phi);
-    const double ka = E * b.area[0] / (2.0 * R);
-    const double ks = 12.0 * E * b.second_moment[0] / std::pow(2.0 * R, 3);
+    const double ka = E * b.beam.area[0] / (2.0 * R);
+    const double ks = 12.0 * E * b.beam.second_moment[0] / std::pow(2.0 * R, 3);
     const double lambda = std::sqrt(3.0) / 4.0 * (ka - ks) / thickness;
     const double mu = std::sqrt(3.0) / 4.0 * (ka + ks) / thickness;
     const std::size_t centre = p.size() / 2; // middle of the middle row: interior
