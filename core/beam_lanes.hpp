@@ -2,7 +2,7 @@
 // per SIMD register (core/lanes.hpp), giving the same bits.
 //
 // Why: beam_response is one long dependency chain per bond (a square root, a division, the
-// series of the chord angle, the end rotations, the forces): about 60 floating-point operations,
+// series of the chord angle, the end rotations, the forces): about 50 floating-point operations,
 // each waiting on the previous. Out-of-order execution overlaps only one or two bonds, because a
 // bond's waiting operations fill the scheduler, so the scalar loop runs at the chain's latency
 // (≈ 17 ns per bond on the 2-CPU AMD EPYC machines). Two bonds per instruction halve the

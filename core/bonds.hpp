@@ -52,8 +52,9 @@ struct Bonds {
     [[nodiscard]] std::size_t size() const { return i.size(); }
 };
 
-// Sets bond k's E_μ, S, I and the stiffnesses made of them with its L0 (set before): the one
-// writer of both, so that they cannot disagree (core/state_check.cpp checks it).
+// Sets bond k's E_μ, S, I and the stiffnesses made of them with its L0 (set before). With
+// add_beams, which appends, the only writers of either, both through beam_stiffness, so that the
+// two cannot disagree (core/state_check.cpp checks it).
 inline void set_beam(Bonds& b, std::size_t k, const BeamSection& s) {
     b.beam.modulus[k] = s.modulus;
     b.beam.area[k] = s.area;
