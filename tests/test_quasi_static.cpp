@@ -190,7 +190,7 @@ TEST(QuasiStaticSawTooth, OneInterfaceBondDissipatesFractureEnergyTimesSection) 
     ASSERT_EQ(specimen.bonds.family[0], cdem::BondFamily::interface);
     const auto result = cdem::run_quasi_static(s, specimen);
     const auto law = cdem::interface_law_in_beam_units(s, specimen.bonds);
-    const double section = specimen.bonds.area[0];
+    const double section = specimen.bonds.beam.area[0];
     std::cout << "debonding " << result.report.interface_energy << " J, G_c S "
               << law.fracture_energy * section << " J, status " << result.report.status << "\n";
     EXPECT_EQ(result.report.broken_interface_bonds, 1);
