@@ -444,6 +444,18 @@ void kick_and_drift(Particles& p, double dt) {
     });
 }
 
+void kick_drift_and_clear(Particles& p, double dt) {
+    over_disk_ranges(p.size(), [&](std::size_t first, std::size_t end) {
+        kick_and_drift_range(p, dt, first, end);
+        std::fill(p.fx.begin() + static_cast<std::ptrdiff_t>(first),
+                  p.fx.begin() + static_cast<std::ptrdiff_t>(end), 0.0);
+        std::fill(p.fy.begin() + static_cast<std::ptrdiff_t>(first),
+                  p.fy.begin() + static_cast<std::ptrdiff_t>(end), 0.0);
+        std::fill(p.torque.begin() + static_cast<std::ptrdiff_t>(first),
+                  p.torque.begin() + static_cast<std::ptrdiff_t>(end), 0.0);
+    });
+}
+
 void clear_forces(Particles& p) {
     std::fill(p.fx.begin(), p.fx.end(), 0.0);
     std::fill(p.fy.begin(), p.fy.end(), 0.0);
@@ -510,6 +522,36 @@ double apply_damping(Particles& p, const Damping& d) {
     partial.assign(chunks, 0.0);
     auto chunk = [&](std::size_t c) {
         partial[c] = damping_range(p, d, c * power_chunk, std::min(n, (c + 1) * power_chunk));
+    };
+    const int count = threads_for(n);
+    if (count == 1) {
+        for (std::size_t c = 0; c < chunks; ++c)
+            chunk(c);
+    } else {
+        const auto signed_chunks = static_cast<std::int64_t>(chunks);
+#pragma omp parallel for num_threads(count) schedule(static)
+        for (std::int64_t c = 0; c < signed_chunks; ++c)
+            chunk(static_cast<std::size_t>(c));
+    }
+    double power = 0.0;
+    for (double part : partial)
+        power += part;
+    return power;
+}
+
+double damp_and_kick(Particles& p, const Damping& d, double dt) {
+    if (d.local == 0.0 && d.viscous == 0.0) {
+        kick(p, dt);
+        return 0.0;
+    }
+    const std::size_t n = p.size(), chunks = (n + power_chunk - 1) / power_chunk;
+    thread_local std::vector<double> buffer; // as in apply_damping
+    std::vector<double>& partial = buffer;
+    partial.assign(chunks, 0.0);
+    auto chunk = [&](std::size_t c) {
+        const std::size_t first = c * power_chunk, end = std::min(n, first + power_chunk);
+        partial[c] = damping_range(p, d, first, end);
+        kick_range(p, dt, first, end);
     };
     const int count = threads_for(n);
     if (count == 1) {

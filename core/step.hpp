@@ -1,8 +1,8 @@
 // One explicit time step (MODEL.md §4) as a visible list of named stages. Each stage is a free
 // function over the stores, so a test can call any of them alone.
 //
-// Threads (core/parallel.hpp): the per-disk stages (2, 7, 8) split the disks into ranges, the beam
-// loop (4) computes bond responses on blocks of bonds and lets each disk gather its own
+// Threads (core/parallel.hpp): the per-disk stages (2, 3, 7, 8) split the disks into ranges, the
+// beam loop (4) computes bond responses on blocks of bonds and lets each disk gather its own
 // (core/force_gather.hpp); the other stages are short and stay on one thread. Every disk's values
 // are computed by the same operations in the same order as on one thread, so a run's bytes do not
 // depend on the thread count (tests/test_step.cpp).
@@ -48,6 +48,11 @@ void measure_reactions(std::vector<BoundarySet>& sets, const Particles& p);
 double apply_damping(Particles& p, const Damping& d);
 // Stage 8: second half kick of the free DOFs.
 void kick(Particles& p, double dt);
+// Stages 2 and 3, and 7 and 8, each pair in one pass over the disks (the per-disk values are those
+// of the stages one after the other): a step streams the disk arrays twice instead of four times,
+// and threads meet twice instead of four times.
+void kick_drift_and_clear(Particles& p, double dt);
+double damp_and_kick(Particles& p, const Damping& d, double dt);
 
 // The interface bonds of m.bonds (m.interface.members), rebuilt if the store grew since.
 inline const std::vector<std::int32_t>& interface_members(Model& m) {
@@ -60,12 +65,11 @@ inline const std::vector<std::int32_t>& interface_members(Model& m) {
 
 inline void step(Model& m) {
     prescribe_boundary_velocities(m.boundaries, m.particles, m.time, m.dt);
-    kick_and_drift(m.particles, m.dt);
+    kick_drift_and_clear(m.particles, m.dt); // contacts read positions only
     if (m.contact.enabled) {
         move_tools(m.contact.tools, m.time, m.dt);
         update_contacts(m.contact.list, m.particles, m.bonds);
     }
-    clear_forces(m.particles);
     accumulate_beam_forces(m.bonds, m.particles, m.interface.enabled, m.beam_gather);
     if (m.interface.enabled)
         accumulate_interface_forces(m.bonds, m.particles, m.interface.law, interface_members(m),
@@ -76,8 +80,7 @@ inline void step(Model& m) {
     }
     apply_point_loads(m.loads, m.particles);
     measure_reactions(m.boundaries, m.particles);
-    m.damping_work += m.dt * apply_damping(m.particles, m.damping);
-    kick(m.particles, m.dt);
+    m.damping_work += m.dt * damp_and_kick(m.particles, m.damping, m.dt);
     m.time += m.dt;
     ++m.step;
 }
