@@ -20,17 +20,19 @@ packages=(
   python3 python3-numpy python3-h5py python3-scipy python3-matplotlib python3-mpmath
 )
 
-# fuzzing (scripts/fuzz.sh, which asks for them with --fuzz): clang 14 and its libFuzzer and
-# sanitizer runtimes; not needed by the build, the tests or CI
-if [ "${1:-}" = --fuzz ]; then
-  packages+=(clang libclang-rt-14-dev)
-fi
-
-# peer yardstick (bench/peers/lammps_ratio.sh, which asks for it with --peers): LAMMPS, to time a
-# harmonic-bond lattice beside cdem's step in the same run; not needed by the build, the tests or CI
-if [ "${1:-}" = --peers ]; then
-  packages+=(lammps)
-fi
+# Options, in any order and together:
+# --fuzz   fuzzing (scripts/fuzz.sh and the README's test command ask for it): clang 14 and its
+#          libFuzzer and sanitizer runtimes; not needed by the build itself
+# --peers  peer yardstick (bench/peers/lammps_ratio.sh asks for it): LAMMPS, to time a
+#          harmonic-bond lattice beside cdem's step in the same run; not needed by the build,
+#          the tests or CI
+for option in "$@"; do
+  case "$option" in
+    --fuzz) packages+=(clang libclang-rt-14-dev) ;;
+    --peers) packages+=(lammps) ;;
+    *) echo "setup-debian.sh: unknown option '$option' (accepted: --fuzz, --peers)" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
 for p in "${packages[@]}"; do
