@@ -22,3 +22,6 @@ target_link_libraries(cdem_stream_bench PRIVATE cdem_flags benchmark::benchmark)
 add_executable(cdem_quasi_static_speed quasi_static_speed.cpp)
 target_link_libraries(cdem_quasi_static_speed PRIVATE cdem_config)
 target_compile_definitions(cdem_quasi_static_speed PRIVATE CDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The step's stages one by one at one and two threads (step_stages.cpp, a plain driver).
+add_executable(cdem_step_stages step_stages.cpp)
+target_link_libraries(cdem_step_stages PRIVATE cdem_core)
