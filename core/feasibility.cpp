@@ -2,7 +2,6 @@
 
 #include "geometry.hpp"
 #include "packing.hpp"
-#include "quasi_static.hpp"
 
 #include <unistd.h>
 
@@ -15,6 +14,23 @@
 #include <stdexcept>
 
 namespace cdem {
+
+std::string quasi_static_refusal(const RunSettings& s) {
+    if (s.loading.solver != "quasi-static")
+        return {};
+    if (s.loading.protocol != "failure")
+        return "loading.solver = \"quasi-static\" with loading.protocol = \"" + s.loading.protocol +
+               "\": the quasi-static solver runs failure runs, one linear solve per failure "
+               "event; accepted: loading.protocol = \"failure\", or loading.solver = "
+               "\"dynamic\" or \"static\" for elastic runs";
+    if (s.test_case.kind == "indentation")
+        return "loading.solver = \"quasi-static\" with case.kind = \"indentation\": the "
+               "indenter is a moving contact whose set of loaded disks changes as it goes in, "
+               "which a sequence of linear solves at imposed displacements cannot represent; "
+               "accepted: case.kind = \"tension\" or \"bending\", or loading.solver = "
+               "\"dynamic\" for indentation";
+    return {};
+}
 
 namespace {
 

@@ -49,6 +49,12 @@ Box expected_box(const RunSettings& s);
 // accepted; empty when the request is feasible. Pure: the settings alone decide.
 std::vector<std::string> infeasible_requests(const RunSettings& s);
 
+// Why `s` cannot run with loading.solver = "quasi-static" (an elastic protocol, or indentation),
+// naming the keys and what is accepted; empty if it can (or uses another solver). One of the
+// infeasible requests above, and checked again by run_quasi_static (core/quasi_static.hpp). Here
+// rather than there, so that what validates a config needs no linear algebra.
+std::string quasi_static_refusal(const RunSettings& s);
+
 // Estimated peak memory of one run of these settings [bytes].
 double memory_estimate_bytes(const RunSettings& s);
 // The memory this process may use [bytes]: physical memory, or the cgroup's limit when lower.

@@ -4,6 +4,8 @@
 #define EIGEN_DONT_PARALLELIZE
 #include "quasi_static.hpp"
 
+#include "feasibility.hpp"
+
 #include "boundary.hpp"
 #include "mesoscale.hpp"
 #include "rdef.hpp"
@@ -729,23 +731,6 @@ double linear_opening(const Bonds& b, std::size_t k, const Eigen::VectorXd& u, d
 
 // ---------------------------------------------------------------------------------------------
 // The run.
-
-std::string quasi_static_refusal(const RunSettings& s) {
-    if (s.loading.solver != "quasi-static")
-        return {};
-    if (s.loading.protocol != "failure")
-        return "loading.solver = \"quasi-static\" with loading.protocol = \"" + s.loading.protocol +
-               "\": the quasi-static solver runs failure runs, one linear solve per failure "
-               "event; accepted: loading.protocol = \"failure\", or loading.solver = "
-               "\"dynamic\" or \"static\" for elastic runs";
-    if (s.test_case.kind == "indentation")
-        return "loading.solver = \"quasi-static\" with case.kind = \"indentation\": the "
-               "indenter is a moving contact whose set of loaded disks changes as it goes in, "
-               "which a sequence of linear solves at imposed displacements cannot represent; "
-               "accepted: case.kind = \"tension\" or \"bending\", or loading.solver = "
-               "\"dynamic\" for indentation";
-    return {};
-}
 
 namespace {
 

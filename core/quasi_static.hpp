@@ -210,15 +210,10 @@ LinearResponse linear_response(const NetworkStiffness& net, const Bonds& b,
 // ΔL = (u_j − u_i)·t̂0, δ_t = (L0/2)|θ_i + θ_j|, θ = φ − (u_j − u_i)·n̂0/L0.
 double linear_opening(const Bonds& b, std::size_t k, const Eigen::VectorXd& u, double beta);
 
-// Why `s` cannot run with loading.solver = "quasi-static" (an elastic protocol, or indentation),
-// naming the keys and what is accepted; empty if it can (or uses another solver). Checked up
-// front with the other infeasible requests (core/feasibility.cpp), and again by the run.
-std::string quasi_static_refusal(const RunSettings& s);
-
 // The run to failure of case.kind tension or bending with the quasi-static solver: the same
 // FractureResult as the explicit run_to_failure (curve, events, report, snapshots, crack
 // pattern, final state), with `step` the round and `time` the pseudo-time λ × loading duration.
-// Throws std::invalid_argument where quasi_static_refusal says why.
+// Throws std::invalid_argument where quasi_static_refusal (core/feasibility.hpp) says why.
 FractureResult run_quasi_static(const RunSettings& s, Specimen specimen,
                                 const Progress& progress = {},
                                 const QuasiStaticOptions& options = {},
