@@ -511,17 +511,21 @@ void measure_reactions(std::vector<BoundarySet>& sets, const Particles& p) {
     }
 }
 
-double apply_damping(Particles& p, const Damping& d) {
-    if (d.local == 0.0 && d.viscous == 0.0)
-        return 0.0;
-    const std::size_t n = p.size(), chunks = (n + power_chunk - 1) / power_chunk;
+namespace {
+// The damping power of disks first … end − 1 of one chunk (and whatever else the chunk's pass
+// does), over the fixed chunks of power_chunk disks on the threads, then summed over the chunks
+// in order: the one order of the sum at every thread count.
+template <class PowerOfChunk>
+double summed_over_power_chunks(std::size_t n, PowerOfChunk&& power_of) {
+    const std::size_t chunks = (n + power_chunk - 1) / power_chunk;
     // One buffer per calling thread (studies step several models at once); the workers reach
     // the caller's through this reference, since a thread_local name means each thread's own.
     thread_local std::vector<double> buffer;
     std::vector<double>& partial = buffer;
     partial.assign(chunks, 0.0);
     auto chunk = [&](std::size_t c) {
-        partial[c] = damping_range(p, d, c * power_chunk, std::min(n, (c + 1) * power_chunk));
+        const std::size_t first = c * power_chunk;
+        partial[c] = power_of(first, std::min(n, first + power_chunk));
     };
     const int count = threads_for(n);
     if (count == 1) {
@@ -538,35 +542,26 @@ double apply_damping(Particles& p, const Damping& d) {
         power += part;
     return power;
 }
+} // namespace
+
+double apply_damping(Particles& p, const Damping& d) {
+    if (d.local == 0.0 && d.viscous == 0.0)
+        return 0.0;
+    return summed_over_power_chunks(p.size(), [&](std::size_t first, std::size_t end) {
+        return damping_range(p, d, first, end);
+    });
+}
 
 double damp_and_kick(Particles& p, const Damping& d, double dt) {
     if (d.local == 0.0 && d.viscous == 0.0) {
         kick(p, dt);
         return 0.0;
     }
-    const std::size_t n = p.size(), chunks = (n + power_chunk - 1) / power_chunk;
-    thread_local std::vector<double> buffer; // as in apply_damping
-    std::vector<double>& partial = buffer;
-    partial.assign(chunks, 0.0);
-    auto chunk = [&](std::size_t c) {
-        const std::size_t first = c * power_chunk, end = std::min(n, first + power_chunk);
-        partial[c] = damping_range(p, d, first, end);
+    return summed_over_power_chunks(p.size(), [&](std::size_t first, std::size_t end) {
+        const double power = damping_range(p, d, first, end);
         kick_range(p, dt, first, end);
-    };
-    const int count = threads_for(n);
-    if (count == 1) {
-        for (std::size_t c = 0; c < chunks; ++c)
-            chunk(c);
-    } else {
-        const auto signed_chunks = static_cast<std::int64_t>(chunks);
-#pragma omp parallel for num_threads(count) schedule(static)
-        for (std::int64_t c = 0; c < signed_chunks; ++c)
-            chunk(static_cast<std::size_t>(c));
-    }
-    double power = 0.0;
-    for (double part : partial)
-        power += part;
-    return power;
+        return power;
+    });
 }
 
 void kick(Particles& p, double dt) {
