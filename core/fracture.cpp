@@ -234,6 +234,18 @@ Model build_tool_model(const RunSettings& s, Specimen specimen) {
     return m;
 }
 
+void start_record(FractureResult& out, std::size_t disks, std::size_t bonds) {
+    FractureReport& r = out.report;
+    r = {};
+    r.status = "max_strain";
+    r.first_matrix_failure_load = r.first_interface_onset_load = r.first_interface_break_load =
+        not_yet;
+    r.first_mechanism = "none";
+    out.failed.assign(disks, 0);
+    out.failure_steps.disk_failed_at.assign(disks, -1);
+    out.failure_steps.bond_broken_at.assign(bonds, -1);
+}
+
 void finish_report(FractureResult& out, const Model& m, std::int64_t interface_bonds,
                    std::int64_t broken_interface_at_peak) {
     FractureReport& r = out.report;
@@ -315,10 +327,8 @@ FractureResult run_to_failure(const RunSettings& s, Specimen specimen, const Pro
     const double duration = tool_case ? m.contact.tools[0].motion.history.duration
                                       : m.boundaries[right].motion.duration;
     const auto total = static_cast<std::int64_t>(std::ceil(duration / m.dt));
-    out.failed.assign(p.size(), 0);
+    start_record(out, p.size(), m.bonds.size());
     CrackInput& when = out.failure_steps;
-    when.disk_failed_at.assign(p.size(), -1);
-    when.bond_broken_at.assign(m.bonds.size(), -1);
     std::vector<std::uint8_t> eligible(p.size());
     for (std::size_t k = 0; k < p.size(); ++k)
         eligible[k] = p.phase[k] == Phase::matrix && p.held[k] == 0;
@@ -338,11 +348,6 @@ FractureResult run_to_failure(const RunSettings& s, Specimen specimen, const Pro
     };
 
     FractureReport& r = out.report;
-    r = {};
-    r.status = "max_strain";
-    r.first_matrix_failure_load = r.first_interface_onset_load = r.first_interface_break_load =
-        not_yet;
-    r.first_mechanism = "none";
     double external_work = 0.0, fracture_energy = 0.0;
     double previous_reaction = 0.0, previous_displacement = 0.0;
     // The macro load and displacement: the pulling reaction and the pulled edge's displacement,

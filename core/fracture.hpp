@@ -145,6 +145,10 @@ InterfaceLaw interface_law_in_beam_units(const RunSettings& s, const Bonds& b);
 // crack's scalars in out.report.
 void describe_cracks(FractureResult& out, const RunSettings& s, const Model& m, LoadCase kind,
                      const std::vector<Circle>& holes, const std::vector<Circle>& fibres);
+// The report and the per-disk and per-bond failure records before anything has happened (both
+// solvers start from it): status "max_strain", no first-event loads (NaN), mechanism "none",
+// no disk failed, no bond broken.
+void start_record(FractureResult& out, std::size_t disks, std::size_t bonds);
 // The report's totals from the last curve sample and the final bond states: energy balance,
 // energies per mechanism, broken bonds per family, failed disks, debonded fraction at the peak,
 // steps and contact builds.

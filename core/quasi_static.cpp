@@ -980,16 +980,9 @@ FractureResult run_quasi_static(const RunSettings& s, Specimen specimen, const P
     solver.update(net.matrix());
     UnitSolution unit = solve_unit();
 
+    start_record(out, p.size(), b.size());
     FractureReport& r = out.report;
-    r = {};
-    r.status = "max_strain";
-    r.first_matrix_failure_load = r.first_interface_onset_load = r.first_interface_break_load =
-        not_yet;
-    r.first_mechanism = "none";
-    out.failed.assign(p.size(), 0);
     CrackInput& when = out.failure_steps;
-    when.disk_failed_at.assign(p.size(), -1);
-    when.bond_broken_at.assign(b.size(), -1);
 
     double lambda = 0.0, external_work = 0.0, fracture_energy = 0.0, interface_energy = 0.0;
     std::int64_t broken_interface = 0, broken_interface_at_peak = 0;
