@@ -489,54 +489,78 @@ std::vector<VerificationResult> verify_quasi_static_agreement(const RunSettings&
     // solver's site or of its mirror image (x, 2 y_c − y) counts as the same pole. And per
     // realisation, both sites (in mean diameters from the centre) and the two distances.
     constexpr double reported = std::numeric_limits<double>::infinity();
+    const std::vector<std::pair<std::string, RunSettings>> cases{{"single_fibre", single_fibre},
+                                                                 {"plate", plate}};
+    // One pair of runs per (case, realisation), side by side on the machine's cores; each
+    // writes only its own slot and the sums below run in slot order, so the figures are the
+    // same at any thread count.
+    struct Pair {
+        double qs_initiation = 0.0, ex_initiation = 0.0, qs_peak = 0.0, ex_peak = 0.0;
+        double apart = 0.0, mirrored = 0.0;
+        std::string text;
+    };
+    const auto per_case = static_cast<std::size_t>(realisations);
+    std::vector<Pair> pairs(cases.size() * per_case);
+#pragma omp parallel for schedule(dynamic)
+    for (std::int64_t slot = 0; slot < static_cast<std::int64_t>(pairs.size()); ++slot) {
+        const auto i = static_cast<std::size_t>(slot);
+        const RunSettings& base = cases[i / per_case].second;
+        const auto k = static_cast<std::int64_t>(i % per_case);
+        RunSettings s = base;
+        s.packing.seed = base.packing.seed + k;
+        const Specimen specimen = build_specimen(s);
+        s.loading.solver = "quasi-static";
+        const FractureResult q = run_to_failure(s, specimen);
+        s.loading.solver = "dynamic";
+        const FractureResult e = run_to_failure(s, specimen);
+        Pair& r = pairs[i];
+        r.qs_initiation = q.report.first_matrix_failure_load;
+        r.ex_initiation = e.report.first_matrix_failure_load;
+        r.qs_peak = q.report.peak_load;
+        r.ex_peak = e.report.peak_load;
+        // the first failure's position: where the first matrix failure event was
+        auto first_site = [](const FractureResult& f) {
+            for (const FailureEvent& ev : f.events)
+                if (ev.kind == FailureEvent::Kind::matrix_failure)
+                    return std::pair{ev.x, ev.y};
+            return std::pair{std::numeric_limits<double>::quiet_NaN(), 0.0};
+        };
+        const auto [qx, qy] = first_site(q);
+        const auto [ex, ey] = first_site(e);
+        const double diameter = 2.0 * mean_radius(specimen.particles);
+        // the symmetry's centre: the hole's, the fibre's, or the specimen's
+        const Bounds box = specimen_bounds(specimen.particles);
+        double cx = 0.5 * (box.xmin + box.xmax), cy = 0.5 * (box.ymin + box.ymax);
+        if (!specimen.holes.empty())
+            cx = specimen.holes.front().x, cy = specimen.holes.front().y;
+        else if (!specimen.fibres.fibres.empty())
+            cx = specimen.fibres.fibres.front().x, cy = specimen.fibres.fibres.front().y;
+        r.apart = std::hypot(qx - ex, qy - ey) / diameter;
+        r.mirrored = std::hypot(qx - ex, qy - (2.0 * cy - ey)) / diameter;
+        char text[256];
+        std::snprintf(text, sizeof text,
+                      "seed %lld: first failure at (%.1f, %.1f) quasi-static, (%.1f, %.1f) "
+                      "explicit [D from the centre]; apart [D] (mirror image: %.2f D)",
+                      static_cast<long long>(s.packing.seed), (qx - cx) / diameter,
+                      (qy - cy) / diameter, (ex - cx) / diameter, (ey - cy) / diameter, r.mirrored);
+        r.text = text;
+    }
     std::vector<VerificationResult> out;
-    for (const auto& [label, base] :
-         {std::pair<std::string, RunSettings>{"single_fibre", single_fibre}, {"plate", plate}}) {
+    for (std::size_t c = 0; c < cases.size(); ++c) {
+        const std::string& label = cases[c].first;
         double qs_initiation = 0.0, ex_initiation = 0.0, qs_peak = 0.0, ex_peak = 0.0;
         std::int64_t same_site = 0, same_pole = 0;
         std::vector<VerificationResult> sites;
-        for (std::int64_t k = 0; k < realisations; ++k) {
-            RunSettings s = base;
-            s.packing.seed = base.packing.seed + k;
-            const Specimen specimen = build_specimen(s);
-            s.loading.solver = "quasi-static";
-            const FractureResult q = run_to_failure(s, specimen);
-            s.loading.solver = "dynamic";
-            const FractureResult e = run_to_failure(s, specimen);
-            qs_initiation += q.report.first_matrix_failure_load;
-            ex_initiation += e.report.first_matrix_failure_load;
-            qs_peak += q.report.peak_load;
-            ex_peak += e.report.peak_load;
-            // the first failure's position: where the first matrix failure event was
-            auto first_site = [](const FractureResult& r) {
-                for (const FailureEvent& ev : r.events)
-                    if (ev.kind == FailureEvent::Kind::matrix_failure)
-                        return std::pair{ev.x, ev.y};
-                return std::pair{std::numeric_limits<double>::quiet_NaN(), 0.0};
-            };
-            const auto [qx, qy] = first_site(q);
-            const auto [ex, ey] = first_site(e);
-            const double diameter = 2.0 * mean_radius(specimen.particles);
-            // the symmetry's centre: the hole's, the fibre's, or the specimen's
-            const Bounds box = specimen_bounds(specimen.particles);
-            double cx = 0.5 * (box.xmin + box.xmax), cy = 0.5 * (box.ymin + box.ymax);
-            if (!specimen.holes.empty())
-                cx = specimen.holes.front().x, cy = specimen.holes.front().y;
-            else if (!specimen.fibres.fibres.empty())
-                cx = specimen.fibres.fibres.front().x, cy = specimen.fibres.fibres.front().y;
-            const double apart = std::hypot(qx - ex, qy - ey) / diameter;
-            const double mirrored = std::hypot(qx - ex, qy - (2.0 * cy - ey)) / diameter;
-            same_site += apart <= 1.0;
-            same_pole += std::min(apart, mirrored) <= 1.0;
-            char text[256];
-            std::snprintf(text, sizeof text,
-                          "seed %lld: first failure at (%.1f, %.1f) quasi-static, (%.1f, %.1f) "
-                          "explicit [D from the centre]; apart [D] (mirror image: %.2f D)",
-                          static_cast<long long>(s.packing.seed), (qx - cx) / diameter,
-                          (qy - cy) / diameter, (ex - cx) / diameter, (ey - cy) / diameter,
-                          mirrored);
-            sites.push_back({"quasi_static_agreement." + label + ".site." + std::to_string(k), text,
-                             apart, 0.0, reported, true});
+        for (std::size_t k = 0; k < per_case; ++k) {
+            const Pair& r = pairs[c * per_case + k];
+            qs_initiation += r.qs_initiation;
+            ex_initiation += r.ex_initiation;
+            qs_peak += r.qs_peak;
+            ex_peak += r.ex_peak;
+            same_site += r.apart <= 1.0;
+            same_pole += std::min(r.apart, r.mirrored) <= 1.0;
+            sites.push_back({"quasi_static_agreement." + label + ".site." + std::to_string(k),
+                             r.text, r.apart, 0.0, reported, true});
         }
         const double n = static_cast<double>(realisations);
         out.push_back(judged("quasi_static_agreement." + label + ".initiation",
