@@ -1,5 +1,6 @@
 #include "packing.hpp"
 
+#include "lanes.hpp"
 #include "seeds.hpp"
 
 #include <boost/math/distributions/normal.hpp>
@@ -11,9 +12,14 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <queue>
 #include <stdexcept>
 #include <string>
+
+// -Wpsabi: see core/lanes.hpp. For the whole file: GCC reports the lane helpers' instances at
+// the end of the translation unit.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wpsabi"
+#endif
 
 namespace cdem {
 
@@ -35,8 +41,9 @@ struct Event {
     std::int32_t disk;
     std::int32_t partner;        // Partner or disk id
     std::int32_t target_cell;    // for cell crossings
-    std::uint32_t count_disk;    // collision counters at prediction: an event whose counters
-    std::uint32_t count_partner; // changed since is stale (MODEL.md §2, step 6)
+    std::uint32_t count_partner; // the partner's collision counter at prediction: if it has
+                                 // changed since, the partner changed course (MODEL.md §2,
+                                 // step 6) and the event is stale
 };
 
 // Earliest first; ties broken by ids so the order never depends on the heap's internals.
@@ -50,6 +57,79 @@ struct Later {
     }
 };
 
+// One pending event per disk, in a binary heap indexed by disk (MODEL.md §2, step 6): a new
+// prediction replaces the disk's event where it stands and moves it up or down. Every event in
+// the heap is therefore current for its disk (a collision re-predicts both parties, a rescaling
+// all disks), none is ever popped stale, and the heap holds exactly one entry per disk — a third
+// of the entries and half of the pops of a heap that lets superseded events sink out.
+class EventQueue {
+  public:
+    explicit EventQueue(std::size_t disks) : where_(disks, -1) { heap_.reserve(disks); }
+
+    [[nodiscard]] bool empty() const { return heap_.empty(); }
+    [[nodiscard]] const Event& top() const { return heap_.front(); }
+
+    // e becomes its disk's pending event.
+    void set(const Event& e) {
+        std::int32_t& at = where_[static_cast<std::size_t>(e.disk)];
+        if (at < 0) {
+            at = static_cast<std::int32_t>(heap_.size());
+            heap_.push_back(e);
+            sift_up(static_cast<std::size_t>(at));
+            return;
+        }
+        const auto k = static_cast<std::size_t>(at);
+        const bool earlier = Later{}(heap_[k], e);
+        heap_[k] = e;
+        if (earlier)
+            sift_up(k);
+        else
+            sift_down(k);
+    }
+
+    void clear() {
+        for (const Event& e : heap_)
+            where_[static_cast<std::size_t>(e.disk)] = -1;
+        heap_.clear();
+    }
+
+  private:
+    void place(std::size_t k, const Event& e) {
+        heap_[k] = e;
+        where_[static_cast<std::size_t>(e.disk)] = static_cast<std::int32_t>(k);
+    }
+    void sift_up(std::size_t k) {
+        const Event e = heap_[k];
+        while (k > 0) {
+            const std::size_t parent = (k - 1) / 2;
+            if (!Later{}(heap_[parent], e))
+                break;
+            place(k, heap_[parent]);
+            k = parent;
+        }
+        place(k, e);
+    }
+    void sift_down(std::size_t k) {
+        const Event e = heap_[k];
+        const std::size_t n = heap_.size();
+        for (;;) {
+            std::size_t child = 2 * k + 1;
+            if (child >= n)
+                break;
+            if (child + 1 < n && Later{}(heap_[child], heap_[child + 1]))
+                ++child;
+            if (!Later{}(e, heap_[child]))
+                break;
+            place(k, heap_[child]);
+            k = child;
+        }
+        place(k, e);
+    }
+
+    std::vector<Event> heap_;
+    std::vector<std::int32_t> where_; // each disk's index in heap_, −1 before its first event
+};
+
 // The hot state of one disk, together: the event loop reaches disks in random order, one
 // neighbour after another, and one cache line per neighbour is what it can afford (an array per
 // field cost six).
@@ -58,6 +138,23 @@ struct Disk {
     double t; // time of the last update: the disk is at (x, y) + v (t' − t) at time t'
     double r; // target radius R*
     [[nodiscard]] double mass() const { return r * r; }
+};
+
+// A disk's neighbours as the collision-time lanes read them, one array per quantity, with
+// room for the padding to whole four-lane registers.
+struct PairCandidates : PairLanes {
+    std::vector<std::int32_t> ids;
+    std::vector<double> storage;
+    std::int32_t* id = nullptr;
+    void resize(std::size_t n) {
+        const std::size_t stride = (n + 3) / 4 * 4;
+        ids.assign(stride, -1);
+        storage.assign(6 * stride, 0.0);
+        id = ids.data();
+        double* const base = storage.data();
+        rx = base, ry = base + stride, wx = base + 2 * stride, wy = base + 3 * stride;
+        radius_sum = base + 4 * stride, tau = base + 5 * stride;
+    }
 };
 
 // The hard-disk system in reduced units: lengths in R̄, unit thermal energy, masses ∝ R*².
@@ -73,14 +170,16 @@ class System {
         ny_ = std::max<std::int32_t>(1, static_cast<std::int32_t>(height_ / (2.0 * r_max)));
         cw_ = width_ / nx_;
         ch_ = height_ / ny_;
-        head_.assign(static_cast<std::size_t>(nx_) * ny_, -1);
+        const auto cells = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
+        in_cell_.assign(cells, 0);
+        members_.assign(cells * slots(), -1);
+        candidates_.resize(9 * slots());
         d_.resize(n);
         for (std::size_t i = 0; i < n; ++i)
             d_[i] = {0.0, 0.0, 0.0, 0.0, 0.0, radii[i]};
         count_.assign(n, 0);
         cell_.assign(n, -1);
-        next_.assign(n, -1);
-        prev_.assign(n, -1);
+        slot_.assign(n, -1);
     }
 
     [[nodiscard]] std::size_t size() const { return d_.size(); }
@@ -171,7 +270,7 @@ class System {
     // e.time holds the delay while candidates are compared, the absolute time on return.
     [[nodiscard]] Event predict(std::int32_t i, double t) const {
         const Disk& di = d_[i];
-        Event e{infinity, i, cell_crossing, cell_[i], count_[i], 0};
+        Event e{infinity, i, cell_crossing, cell_[i], 0};
         const std::int32_t c = cell_[i], cx = c % nx_, cy = c / nx_;
         // cell crossing
         if (di.vx > 0.0 && cx + 1 < nx_)
@@ -192,21 +291,35 @@ class System {
             consider(e, (di.y - ri) / (gi - di.vy), wall_bottom, -1);
         if (gi + di.vy > 0.0)
             consider(e, (height_ - di.y - ri) / (gi + di.vy), wall_top, -1);
-        // disks
+        // disks: the neighbours' relative positions and velocities first, their collision times
+        // on lanes, then the earliest. The earliest is the smallest (τ, k) after the walls and
+        // cell edges (a disk ties with them and loses), whatever order the cells list disks in.
+        PairCandidates& near = candidates_;
+        std::size_t n = 0;
         for (std::int32_t gy = std::max(cy - 1, 0); gy <= std::min(cy + 1, ny_ - 1); ++gy)
-            for (std::int32_t gx = std::max(cx - 1, 0); gx <= std::min(cx + 1, nx_ - 1); ++gx)
-                for (std::int32_t k = head_[static_cast<std::size_t>(gy * nx_ + gx)]; k >= 0;
-                     k = next_[k]) {
-                    if (k == i)
-                        continue;
+            for (std::int32_t gx = std::max(cx - 1, 0); gx <= std::min(cx + 1, nx_ - 1); ++gx) {
+                const auto cell = static_cast<std::size_t>(gy * nx_ + gx);
+                const std::int32_t* members = &members_[cell * slots()];
+                for (std::int32_t m = 0; m < in_cell_[cell]; ++m) {
+                    const std::int32_t k = members[m];
                     const Disk& dk = d_[k];
                     const double lag = t - dk.t;
-                    const double tau = pair_collision_time(
-                        dk.x + dk.vx * lag - di.x, dk.y + dk.vy * lag - di.y, dk.vx - di.vx,
-                        dk.vy - di.vy, s * (di.r + dk.r), growth_ * (di.r + dk.r));
-                    if (tau < e.time || (tau == e.time && e.partner >= 0 && k < e.partner))
-                        e.time = tau, e.partner = k, e.target_cell = -1;
+                    near.id[n] = k;
+                    near.rx[n] = dk.x + dk.vx * lag - di.x;
+                    near.ry[n] = dk.y + dk.vy * lag - di.y;
+                    near.wx[n] = dk.vx - di.vx;
+                    near.wy[n] = dk.vy - di.vy;
+                    near.radius_sum[n] = di.r + dk.r;
+                    n += k != i; // i itself is written and overwritten
                 }
+            }
+        pair_collision_times(near, s, growth_, n);
+        for (std::size_t q = 0; q < n; ++q) {
+            const double tau = near.tau[q];
+            const std::int32_t k = near.id[q];
+            if (tau < e.time || (tau == e.time && e.partner >= 0 && k < e.partner))
+                e.time = tau, e.partner = k, e.target_cell = -1;
+        }
         if (e.partner >= 0)
             e.count_partner = count_[e.partner];
         e.time += t;
@@ -281,38 +394,65 @@ class System {
         const Disk& di = d_[i];
         const std::int32_t c = cell_of(di.x, di.y), cx = c % nx_, cy = c / nx_;
         for (std::int32_t gy = std::max(cy - 1, 0); gy <= std::min(cy + 1, ny_ - 1); ++gy)
-            for (std::int32_t gx = std::max(cx - 1, 0); gx <= std::min(cx + 1, nx_ - 1); ++gx)
-                for (std::int32_t k = head_[static_cast<std::size_t>(gy * nx_ + gx)]; k >= 0;
-                     k = next_[k]) {
-                    const double dx = d_[k].x - di.x, dy = d_[k].y - di.y;
-                    const double reach = s0_ * (di.r + d_[k].r);
+            for (std::int32_t gx = std::max(cx - 1, 0); gx <= std::min(cx + 1, nx_ - 1); ++gx) {
+                const auto cell = static_cast<std::size_t>(gy * nx_ + gx);
+                for (std::int32_t m = 0; m < in_cell_[cell]; ++m) {
+                    const Disk& dk = d_[members_[cell * slots() + m]];
+                    const double dx = dk.x - di.x, dy = dk.y - di.y;
+                    const double reach = s0_ * (di.r + dk.r);
                     if (dx * dx + dy * dy < reach * reach)
                         return true;
                 }
+            }
         return false;
     }
 
+    // A cell's disks are the first in_cell_[c] entries of its capacity_ slots in members_; a
+    // disk leaves its slot to the cell's last disk. No order is kept: nothing depends on it.
     void insert(std::int32_t i, std::int32_t c) {
+        const auto cell = static_cast<std::size_t>(c);
+        if (in_cell_[cell] == capacity_)
+            widen_cells();
         cell_[i] = c;
-        prev_[i] = -1;
-        next_[i] = head_[static_cast<std::size_t>(c)];
-        if (next_[i] >= 0)
-            prev_[next_[i]] = i;
-        head_[static_cast<std::size_t>(c)] = i;
+        slot_[i] = in_cell_[cell]++;
+        members_[cell * slots() + static_cast<std::size_t>(slot_[i])] = i;
     }
 
     void remove(std::int32_t i) {
-        if (prev_[i] >= 0)
-            next_[prev_[i]] = next_[i];
-        else
-            head_[static_cast<std::size_t>(cell_[i])] = next_[i];
-        if (next_[i] >= 0)
-            prev_[next_[i]] = prev_[i];
+        const auto cell = static_cast<std::size_t>(cell_[i]);
+        const std::int32_t last = members_[cell * slots() + --in_cell_[cell]];
+        members_[cell * slots() + static_cast<std::size_t>(slot_[i])] = last;
+        slot_[last] = slot_[i];
     }
+
+    // Twice the slots per cell, and room for the neighbourhood's candidates.
+    void widen_cells() {
+        const std::size_t cells = in_cell_.size(), wider = 2 * slots();
+        std::vector<std::int32_t> members(cells * wider, -1);
+        for (std::size_t c = 0; c < cells; ++c)
+            std::copy_n(&members_[c * slots()], in_cell_[c], &members[c * wider]);
+        members_ = std::move(members);
+        capacity_ = static_cast<std::int32_t>(wider);
+        candidates_.resize(9 * slots());
+    }
+
+    // The neighbours' collision times, c.tau[q] = pair_collision_time of candidate q.
+    void pair_collision_times(PairCandidates& c, double scale, double growth, std::size_t n) const {
+        // whole registers: the lanes past n read the zeros of a never-touching pair
+        const std::size_t padded = (n + 3) / 4 * 4;
+        for (std::size_t q = n; q < padded; ++q)
+            c.rx[q] = c.ry[q] = c.wx[q] = c.wy[q] = c.radius_sum[q] = 0.0;
+        cdem::pair_collision_times(c, scale, growth, padded);
+    }
+
+    [[nodiscard]] std::size_t slots() const { return static_cast<std::size_t>(capacity_); }
 
     std::vector<Disk> d_;
     std::vector<std::uint32_t> count_;
-    std::vector<std::int32_t> cell_, next_, prev_, head_; // cell lists as linked lists
+    std::vector<std::int32_t> cell_, slot_; // each disk's cell, and its slot there
+    std::vector<std::int32_t> members_, in_cell_;
+    std::int32_t capacity_ = 16;
+    mutable PairCandidates candidates_;
     double width_, height_, s0_, growth_;
     std::int32_t nx_ = 1, ny_ = 1;
     double cw_ = 0.0, ch_ = 0.0;
@@ -320,23 +460,63 @@ class System {
 
 } // namespace
 
+// pair_collision_time on lanes: every branch computed, the right one selected per lane, with
+// the scalar function's operations in its order, so each lane holds its bits (core/lanes.hpp).
+// The branches of the scalar function are a coin toss per neighbour (half of them recede);
+// selecting instead of branching is what makes the neighbour loop fast.
+template <class V>
+[[gnu::always_inline]] inline void collision_times_lanes(const PairLanes& c, double scale,
+                                                         double growth, std::size_t n) {
+    using lanes::load;
+    using lanes::select;
+    const V zero{}, never = zero + infinity, s = zero + scale, gr = zero + growth;
+    for (std::size_t q = 0; q < n; q += lanes::width<V>) {
+        const V rx = load<V>(c.rx + q), ry = load<V>(c.ry + q);
+        const V wx = load<V>(c.wx + q), wy = load<V>(c.wy + q);
+        const V sum = load<V>(c.radius_sum + q);
+        const V sigma = s * sum, g = gr * sum;
+        const V b = rx * wx + ry * wy - sigma * g;
+        const V a = wx * wx + wy * wy - g * g;
+        const V cc = rx * rx + ry * ry - sigma * sigma;
+        const V disc = b * b - a * cc;
+        // b < 0: approaching
+        const V approach = select<V>(cc <= zero, zero,
+                                     select<V>(disc < zero, never, cc / (-b + lanes::sqrt(disc))));
+        // b ≥ 0: receding, caught up by the growth only when a < 0
+        const V recede = (b + lanes::sqrt(lanes::max(disc, zero))) / -a;
+        lanes::store(c.tau + q, select<V>(b < zero, approach, select<V>(a >= zero, never, recede)));
+    }
+}
+
+#if defined(CDEM_LANES_AVX2)
+[[gnu::target("avx2"), gnu::flatten]] void collision_times_avx2(const PairLanes& c, double scale,
+                                                                double growth, std::size_t n) {
+    collision_times_lanes<lanes::f64x4>(c, scale, growth, n);
+}
+#endif
+
+void pair_collision_times(const PairLanes& pairs, double scale, double growth, std::size_t n) {
+#if defined(CDEM_LANES_AVX2)
+    if (lanes::width_in_use() == 4)
+        return collision_times_avx2(pairs, scale, growth, n);
+#endif
+    collision_times_lanes<lanes::f64x2>(pairs, scale, growth, n);
+}
+
 Collision next_collision(const HardDisks& h) {
     // Cells are sized for the largest radius at s = 1, as in the generator: predictions hold
     // for states with scale ≤ 1. The generator's own event loop runs until its first collision:
     // cell crossings are processed for every disk in time order, exactly as when packing.
     System system(h.radius, h.width, h.height, h.scale, h.growth);
     system.set_state(h);
-    std::priority_queue<Event, std::vector<Event>, Later> queue;
+    EventQueue queue(system.size());
     for (std::int32_t i = 0; i < static_cast<std::int32_t>(system.size()); ++i)
-        queue.push(system.predict(i, 0.0));
+        queue.set(system.predict(i, 0.0));
     while (!queue.empty()) {
         const Event e = queue.top();
-        queue.pop();
-        if (e.count_disk != system.count(e.disk))
-            continue;
         if (e.partner == cell_crossing) {
             system.cross(e.disk, e.target_cell, e.time);
-            queue.push(system.predict(e.disk, e.time));
+            queue.set(system.predict(e.disk, e.time));
             continue;
         }
         if (e.partner >= 0)
@@ -423,11 +603,11 @@ Packing generate_packing(const PackingSettings& s, double density, double thickn
 
     const auto n = static_cast<std::int32_t>(system.size());
     const double t_end = (1.0 - s0) / s.growth_rate;
-    std::priority_queue<Event, std::vector<Event>, Later> queue;
+    EventQueue queue(system.size());
     auto predict_all = [&](double t) {
-        queue = {};
+        queue.clear();
         for (std::int32_t i = 0; i < n; ++i)
-            queue.push(system.predict(i, t));
+            queue.set(system.predict(i, t));
     };
     predict_all(0.0);
 
@@ -438,29 +618,26 @@ Packing generate_packing(const PackingSettings& s, double density, double thickn
     double window_start_scale = s0;
     double t = 0.0;
     while (!queue.empty() && queue.top().time <= t_end) {
-        const Event e = queue.top();
-        queue.pop();
+        const Event e = queue.top(); // current for its disk: see EventQueue
         ++stats.events;
-        if (e.count_disk != system.count(e.disk))
-            continue; // the disk has moved on
         t = e.time;
         if (e.partner >= 0) {
             if (e.count_partner != system.count(e.partner)) {
                 // The partner changed course: this disk's trajectory still holds, predict again.
                 system.advance(e.disk, t);
-                queue.push(system.predict(e.disk, t));
+                queue.set(system.predict(e.disk, t));
                 continue;
             }
             system.collide(e.disk, e.partner, t);
-            queue.push(system.predict(e.disk, t));
-            queue.push(system.predict(e.partner, t));
+            queue.set(system.predict(e.disk, t));
+            queue.set(system.predict(e.partner, t));
             ++stats.collisions;
         } else if (e.partner == cell_crossing) {
             system.cross(e.disk, e.target_cell, t);
-            queue.push(system.predict(e.disk, t));
+            queue.set(system.predict(e.disk, t));
         } else {
             system.bounce(e.disk, e.partner, t);
-            queue.push(system.predict(e.disk, t));
+            queue.set(system.predict(e.disk, t));
             ++stats.collisions;
         }
         if (stats.collisions >= max_collisions) {

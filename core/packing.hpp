@@ -19,7 +19,7 @@ struct PackingStats {
     double final_scale;      // s at the end (1 unless jammed)
     double compacity;        // Σ π R² / box area
     std::int64_t collisions; // disk–disk and disk–wall
-    std::int64_t events;     // all events processed, stale ones included
+    std::int64_t events;     // events processed: collisions, cell crossings, re-predictions
     bool jammed;             // stopped by max_collisions_per_disk before s = 1
     double sigma_parameter;  // σ/R̄ used to draw the radii (after the correction)
 };
@@ -66,6 +66,15 @@ inline double pair_collision_time(double rx, double ry, double wx, double wy, do
     // discriminant −1e-30 and the root NaN.
     return (b + std::sqrt(std::max(b * b - a * c, 0.0))) / -a;
 }
+
+// pair_collision_time of n pairs on lanes (core/lanes.hpp): tau[q] is, bit for bit,
+// pair_collision_time(rx[q], ry[q], wx[q], wy[q], scale · radius_sum[q], growth · radius_sum[q]);
+// n a multiple of 4. How the generator scans a disk's neighbours.
+struct PairLanes {
+    double *rx = nullptr, *ry = nullptr, *wx = nullptr, *wy = nullptr, *radius_sum = nullptr;
+    double* tau = nullptr; // out
+};
+void pair_collision_times(const PairLanes& pairs, double scale, double growth, std::size_t n);
 
 // A hard-disk state at one instant (reduced units, scale ≤ 1), to check the event-driven core.
 struct HardDisks {

@@ -3,6 +3,7 @@
 // the cell-list prediction of the event calendar (step 6) against brute force; the generator's
 // output (no overlap, compacity near jamming, realised radius CoV, determinism, stopping rules,
 // step 7); and the truncated-normal radii (step 1) against scipy.
+#include "core/lanes.hpp"
 #include "core/packing.hpp"
 #include "core/particles.hpp"
 #include "tests/test_seed.hpp"
@@ -10,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -198,6 +200,75 @@ TEST(PairCollisionTime, IsTheFirstContactOnRandomInputs) {
     for (int count : {now, never_overlap, never_gap, convex_root, concave_root})
         EXPECT_GT(count, 1000);
     EXPECT_LT(ambiguous, samples / 100);
+}
+
+// ---------------------------------------------------------------------------------------------
+// pair_collision_times, the generator's lanes: bit for bit pair_collision_time at both lane
+// widths, on the hand-made cases above and on random inputs of every branch.
+
+// Forces a lane width for one scope.
+struct LaneWidth {
+    explicit LaneWidth(int w) { cdem::lanes::set_width(w); }
+    ~LaneWidth() { cdem::lanes::set_width(0); }
+    LaneWidth(const LaneWidth&) = delete;
+    LaneWidth& operator=(const LaneWidth&) = delete;
+};
+
+TEST(PairCollisionTimes, AreThePairFunctionBitForBitAtBothLaneWidths) {
+    Random rng(cdem::test::test_seed(20261221));
+    // (rx, ry, wx, wy, radius sum); scale and growth are shared by a call
+    std::vector<std::array<double, 5>> pairs = {
+        {3.0, 0.0, 0.0, 0.0, 4.0},  {4.0, 0.0, 0.75, 0.0, 4.0}, {4.0, 0.0, 0.5, 0.5, 4.0},
+        {1.5, 0.0, -1.0, 0.0, 4.0}, {2.0, 0.0, -1.0, 0.0, 4.0}, {2.0, 0.0, 0.25, 0.0, 4.0},
+        {3.0, 0.0, 1.0, 0.0, 4.0},  {2.0, 0.0, 0.5, 0.0, 4.0},  {0.0, 0.0, 0.0, 0.0, 0.0}};
+    for (int k = 0; k < 20000; ++k) {
+        const double sum = rng.uniform(0.4, 6.0);
+        if (k % 2) {
+            // near contact at scale 0.5: the branches around c = 0
+            const double angle = rng.uniform(0.0, 2.0 * pi);
+            const double d = 0.5 * sum * (1.0 + rng.uniform(-1e-6, 1e-3));
+            pairs.push_back({d * std::cos(angle), d * std::sin(angle), rng.uniform(-0.4, 0.4),
+                             rng.uniform(-0.4, 0.4), sum});
+        } else {
+            pairs.push_back({rng.uniform(-4.0, 4.0), rng.uniform(-4.0, 4.0), rng.uniform(-2.0, 2.0),
+                             rng.uniform(-2.0, 2.0), sum});
+        }
+    }
+    while (pairs.size() % 4)
+        pairs.push_back({3.0, 0.0, 0.0, 0.0, 4.0});
+    const std::size_t n = pairs.size();
+    std::vector<double> rx(n), ry(n), wx(n), wy(n), sum(n);
+    for (std::size_t q = 0; q < n; ++q)
+        rx[q] = pairs[q][0], ry[q] = pairs[q][1], wx[q] = pairs[q][2], wy[q] = pairs[q][3],
+        sum[q] = pairs[q][4];
+    int branches[4] = {}; // now, never, approaching root, receding root
+    for (const double growth : {0.125, 0.3, 0.0}) {
+        const double scale = 0.5;
+        std::vector<double> expected(n);
+        for (std::size_t q = 0; q < n; ++q) {
+            expected[q] = cdem::pair_collision_time(rx[q], ry[q], wx[q], wy[q], scale * sum[q],
+                                                    growth * sum[q]);
+            const double b = rx[q] * wx[q] + ry[q] * wy[q] - scale * sum[q] * growth * sum[q];
+            ++branches[expected[q] == 0.0 ? 0 : expected[q] == infinity ? 1 : b < 0.0 ? 2 : 3];
+        }
+        for (const int width : {2, 4}) {
+            if (width == 4 && !cdem::lanes::avx2_available())
+                continue;
+            LaneWidth forced(width);
+            std::vector<double> tau(n, -1.0);
+            cdem::PairLanes lanes{rx.data(), ry.data(),  wx.data(),
+                                  wy.data(), sum.data(), tau.data()};
+            cdem::pair_collision_times(lanes, scale, growth, n);
+            for (std::size_t q = 0; q < n; ++q)
+                ASSERT_EQ(std::memcmp(&tau[q], &expected[q], sizeof(double)), 0)
+                    << std::hexfloat << "width " << width << ", growth " << growth << ", pair " << q
+                    << ": r = (" << rx[q] << ", " << ry[q] << "), w = (" << wx[q] << ", " << wy[q]
+                    << "), radius sum " << sum[q] << ": " << tau[q] << " vs " << expected[q];
+        }
+    }
+    // every branch exercised, or the comparison proves little
+    for (const int count : branches)
+        EXPECT_GT(count, 100);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -515,6 +586,24 @@ TEST_F(ReferencePacking, SameSeedGivesIdenticalBytes) {
     EXPECT_EQ(again.stats.collisions, packing_->stats.collisions);
     EXPECT_EQ(again.stats.events, packing_->stats.events);
     EXPECT_EQ(again.stats.compacity, packing_->stats.compacity);
+}
+
+// The neighbour scan runs on lanes; the packing must not depend on their width.
+TEST_F(ReferencePacking, IsTheSameBytesAtBothLaneWidths) {
+    if (!cdem::lanes::avx2_available())
+        GTEST_SKIP() << "no AVX2: one lane width only";
+    const int other = cdem::lanes::width_in_use() == 4 ? 2 : 4;
+    LaneWidth forced(other);
+    const cdem::Packing again =
+        cdem::generate_packing(reference_settings(seed_), density, thickness);
+    const auto& a = packing_->particles;
+    const auto& b = again.particles;
+    ASSERT_EQ(a.size(), b.size());
+    const std::size_t bytes = a.size() * sizeof(double);
+    EXPECT_EQ(std::memcmp(a.x.data(), b.x.data(), bytes), 0);
+    EXPECT_EQ(std::memcmp(a.y.data(), b.y.data(), bytes), 0);
+    EXPECT_EQ(std::memcmp(a.radius.data(), b.radius.data(), bytes), 0);
+    EXPECT_EQ(again.stats.events, packing_->stats.events);
 }
 
 TEST_F(ReferencePacking, DifferentSeedGivesADifferentPacking) {
