@@ -57,11 +57,13 @@ struct Later {
     }
 };
 
-// One pending event per disk, in a binary heap indexed by disk (MODEL.md §2, step 6): a new
+// One pending event per disk, in a 4-ary heap indexed by disk (MODEL.md §2, step 6): a new
 // prediction replaces the disk's event where it stands and moves it up or down. Every event in
 // the heap is therefore current for its disk (a collision re-predicts both parties, a rescaling
 // all disks), none is ever popped stale, and the heap holds exactly one entry per disk — a third
-// of the entries and half of the pops of a heap that lets superseded events sink out.
+// of the entries and half of the pops of a heap that lets superseded events sink out. Four
+// children per node: half the levels of a binary heap, the four in one or two cache lines. Any
+// heap pops the same sequence: Later is a total order on the disks' events.
 class EventQueue {
   public:
     explicit EventQueue(std::size_t disks) : where_(disks, -1) { heap_.reserve(disks); }
@@ -98,10 +100,11 @@ class EventQueue {
         heap_[k] = e;
         where_[static_cast<std::size_t>(e.disk)] = static_cast<std::int32_t>(k);
     }
+    static constexpr std::size_t arity = 4;
     void sift_up(std::size_t k) {
         const Event e = heap_[k];
         while (k > 0) {
-            const std::size_t parent = (k - 1) / 2;
+            const std::size_t parent = (k - 1) / arity;
             if (!Later{}(heap_[parent], e))
                 break;
             place(k, heap_[parent]);
@@ -113,11 +116,13 @@ class EventQueue {
         const Event e = heap_[k];
         const std::size_t n = heap_.size();
         for (;;) {
-            std::size_t child = 2 * k + 1;
-            if (child >= n)
+            const std::size_t first = arity * k + 1;
+            if (first >= n)
                 break;
-            if (child + 1 < n && Later{}(heap_[child], heap_[child + 1]))
-                ++child;
+            std::size_t child = first; // the earliest of the children
+            for (std::size_t c = first + 1; c < std::min(first + arity, n); ++c)
+                if (Later{}(heap_[child], heap_[c]))
+                    child = c;
             if (!Later{}(e, heap_[child]))
                 break;
             place(k, heap_[child]);
