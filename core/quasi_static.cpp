@@ -175,6 +175,35 @@ NetworkStiffness::NetworkStiffness(const Model& m, const std::vector<std::int32_
     diagonal_.resize(static_cast<std::size_t>(free_));
     for (std::int64_t f = 0; f < free_; ++f)
         diagonal_[static_cast<std::size_t>(f)] = position(f, f);
+    // The terms of each value position, bond by bond: counted, then filled in bond order.
+    const auto positions = static_cast<std::size_t>(k_.nonZeros());
+    term_start_.assign(positions + 1, 0);
+    for (const std::int32_t at : slot_)
+        if (at >= 0)
+            ++term_start_[static_cast<std::size_t>(at) + 1];
+    for (std::size_t v = 0; v < positions; ++v)
+        term_start_[v + 1] += term_start_[v];
+    term_.resize(static_cast<std::size_t>(term_start_.back()));
+    {
+        std::vector<std::int32_t> fill(term_start_.begin(), term_start_.end() - 1);
+        for (std::size_t k = 0; k < b.size(); ++k)
+            for (int r = 0; r < 6; ++r)
+                for (int c = 0; c < 6; ++c)
+                    if (const std::int32_t at = slot_[k * 36 + static_cast<std::size_t>(6 * r + c)];
+                        at >= 0)
+                        term_[static_cast<std::size_t>(fill[static_cast<std::size_t>(at)]++)] =
+                            static_cast<std::uint32_t>(k * 36 +
+                                                       static_cast<std::size_t>(6 * c + r));
+    }
+    position_dof_.assign(positions, -1);
+    for (std::size_t f = 0; f < diagonal_.size(); ++f)
+        position_dof_[static_cast<std::size_t>(diagonal_[f])] = static_cast<std::int32_t>(f);
+    dof_disk_.assign(static_cast<std::size_t>(free_), -1);
+    for (std::size_t x = 0; x < index_.size(); ++x)
+        if (index_[x] >= 0)
+            dof_disk_[static_cast<std::size_t>(index_[x])] =
+                static_cast<std::int32_t>(x / dofs_per_disk);
+    stale_.assign(positions, 0);
     // Each DOF's own diagonal of the intact network (translations and rotations differ by R²):
     // the scale of its spring below.
     intact_diagonal_.assign(static_cast<std::size_t>(free_), 0.0);
@@ -187,10 +216,60 @@ NetworkStiffness::NetworkStiffness(const Model& m, const std::vector<std::int32_
                                      "bonds): nothing ties it to the specimen");
         intact_diagonal_[f] = d;
     }
+    // The values above hold no springs (the intact diagonals were zero): the next assembly is
+    // a whole one.
+    assembled_scale_.clear();
+    assembled_grounded_.clear();
 }
 
 void NetworkStiffness::assemble(const std::vector<double>& scale,
                                 const std::vector<std::uint8_t>& grounded) {
+    if (assembled_scale_.size() != scale.size() || assembled_grounded_.size() != grounded.size())
+        return assemble_all(scale, grounded);
+    // The positions whose terms changed: a bond's 36 (fewer where held), a disk's diagonals.
+    for (std::size_t k = 0; k < scale.size(); ++k)
+        if (scale[k] != assembled_scale_[k])
+            for (std::size_t e = 0; e < 36; ++e)
+                if (const std::int32_t at = slot_[k * 36 + e]; at >= 0)
+                    mark(at);
+    for (std::size_t d = 0; d < grounded.size(); ++d)
+        if (grounded[d] != assembled_grounded_[d])
+            for (std::size_t c = 0; c < dofs_per_disk; ++c)
+                if (const auto f = index_[d * dofs_per_disk + c]; f >= 0)
+                    mark(diagonal_[static_cast<std::size_t>(f)]);
+    // Each summed again as assemble_all sums it: from zero, bond by bond, then the spring.
+    double* value = k_.valuePtr();
+    for (const std::int32_t at : stale_positions_) {
+        const auto v = static_cast<std::size_t>(at);
+        double sum = 0.0;
+        for (auto t = term_start_[v]; t < term_start_[v + 1]; ++t) {
+            const std::uint32_t term = term_[static_cast<std::size_t>(t)];
+            const std::size_t k = term / 36;
+            if (scale[k] != 0.0)
+                sum += scale[k] * element_[k].data()[term % 36];
+        }
+        if (const std::int32_t f = position_dof_[v]; f >= 0) {
+            const auto dof = static_cast<std::size_t>(f);
+            sum += (grounded[static_cast<std::size_t>(dof_disk_[dof])] ? mechanism_guard : 1.0) *
+                   intact_diagonal_[dof];
+        }
+        value[v] = sum;
+        stale_[v] = 0;
+    }
+    stale_positions_.clear();
+    assembled_scale_ = scale;
+    assembled_grounded_ = grounded;
+}
+
+void NetworkStiffness::mark(std::int32_t position) {
+    if (!stale_[static_cast<std::size_t>(position)]) {
+        stale_[static_cast<std::size_t>(position)] = 1;
+        stale_positions_.push_back(position);
+    }
+}
+
+void NetworkStiffness::assemble_all(const std::vector<double>& scale,
+                                    const std::vector<std::uint8_t>& grounded) {
     double* value = k_.valuePtr();
     std::fill(value, value + k_.nonZeros(), 0.0);
     for (std::size_t k = 0; k < element_.size(); ++k) {
@@ -212,6 +291,8 @@ void NetworkStiffness::assemble(const std::vector<double>& scale,
                 value[diagonal_[at]] +=
                     (grounded[d] ? mechanism_guard : 1.0) * intact_diagonal_[at];
             }
+    assembled_scale_ = scale;
+    assembled_grounded_ = grounded;
 }
 
 // ---------------------------------------------------------------------------------------------

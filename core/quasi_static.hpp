@@ -155,6 +155,10 @@ class NetworkStiffness {
     static constexpr double mechanism_guard = 1e-12;
     // `disk_order`: the disks in the order their free DOFs are numbered (empty: index order).
     explicit NetworkStiffness(const Model& m, const std::vector<std::int32_t>& disk_order = {});
+    // The values for bond stiffness factors `scale` (0: broken) and the disks' `grounded`
+    // flags. After the first call only the entries of the bonds and disks whose factor or flag
+    // changed are summed again, each from all its terms in the order of the whole assembly (bond
+    // order, then the DOF's spring): the same bits as assembling everything.
     void assemble(const std::vector<double>& scale, const std::vector<std::uint8_t>& grounded);
     const Eigen::SparseMatrix<double>& matrix() const { return k_; }
     // Free-DOF index of every (disk, component), −1 where held, numbered in `disk_order`.
@@ -170,6 +174,18 @@ class NetworkStiffness {
     std::vector<std::int32_t> diagonal_;  // per free DOF, its diagonal's position
     std::vector<double> intact_diagonal_; // per free DOF, its diagonal with every bond intact
     Eigen::SparseMatrix<double> k_;
+    // Per value position, the element entries summed into it (bond · 36 + column-major entry),
+    // in bond order: rows of a CSR.
+    std::vector<std::int32_t> term_start_;
+    std::vector<std::uint32_t> term_;
+    std::vector<std::int32_t> position_dof_; // per value position, its DOF if diagonal, else −1
+    std::vector<std::int32_t> dof_disk_;     // per free DOF, its disk
+    // The factors and flags the values hold (empty before the first assembly), and scratch.
+    std::vector<double> assembled_scale_;
+    std::vector<std::uint8_t> assembled_grounded_, stale_;
+    std::vector<std::int32_t> stale_positions_;
+    void assemble_all(const std::vector<double>& scale, const std::vector<std::uint8_t>& grounded);
+    void mark(std::int32_t position);
 };
 
 // The disks of `m` in the fill-reducing order `o`, a permutation of 0 … disks − 1 (a pure

@@ -6,11 +6,13 @@
 #include "core/bonding.hpp"
 #include "core/quasi_static.hpp"
 #include "core/static_solve.hpp"
+#include "tests/test_seed.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <iostream>
 #include <limits>
 #include <string>
@@ -341,6 +343,41 @@ TEST(QuasiStaticSolver, CorrectedSolvesAgreeWithAFreshFactorisation) {
     // most rounds are corrections (the cost rule may renew the factor once it pays)
     EXPECT_LE(updated.stats().factorisations, 3);
     EXPECT_GT(updated.stats().largest_correction, 0);
+}
+
+// Assembling only what changed (bonds broken, softened, stiffened again; disks leaving and
+// rejoining the grounded part) gives the bits of the whole assembly, round after round.
+TEST(QuasiStaticSolver, AssemblingTheChangesIsTheWholeAssemblyBitForBit) {
+    cdem::test::Random rng(cdem::test::test_seed(20261222));
+    const auto s = single_fibre("quasi-static");
+    const cdem::Model m = cdem::build_tension_model(s, cdem::build_specimen(s));
+    const cdem::NetworkStiffness pristine(
+        m, cdem::fill_reducing_disk_order(m, cdem::FillOrdering::amd));
+    cdem::NetworkStiffness changing = pristine;
+    std::vector<double> scale(m.bonds.size(), 1.0);
+    std::vector<std::uint8_t> grounded(m.particles.size(), 1);
+    const auto pick = [&](std::size_t n) {
+        return std::min(n - 1, static_cast<std::size_t>(rng.uniform(0.0, static_cast<double>(n))));
+    };
+    for (int round = 0; round < 40; ++round) {
+        for (int c = 0; c < 1 + round % 5; ++c) {
+            const std::size_t k = pick(scale.size());
+            const int what = c % 3;
+            scale[k] = what == 0 ? 0.0 : what == 1 ? rng.uniform(0.01, 1.0) : 1.0;
+        }
+        if (round % 7 == 3)
+            grounded[pick(grounded.size())] ^= 1;
+        changing.assemble(scale, grounded);
+        cdem::NetworkStiffness whole = pristine; // never assembled: assembles everything
+        whole.assemble(scale, grounded);
+        const auto& a = changing.matrix();
+        const auto& b = whole.matrix();
+        ASSERT_EQ(a.nonZeros(), b.nonZeros());
+        ASSERT_EQ(std::memcmp(a.valuePtr(), b.valuePtr(),
+                              static_cast<std::size_t>(a.nonZeros()) * sizeof(double)),
+                  0)
+            << "round " << round;
+    }
 }
 
 // Every strategy and order runs the same failure: the same events, loads to round-off.
