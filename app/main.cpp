@@ -499,10 +499,11 @@ int calibrate_command(const std::string& config_path, const std::string& output,
 constexpr const char* shipped_materials[] = {"alumina", "aluminium"};
 
 int validate_command(const std::vector<std::string>& names, bool json, bool full,
-                     std::int64_t realisations) {
+                     std::int64_t realisations, double explicit_slowdown) {
     cdem::VerificationOptions options;
     options.full = full;
     options.realisations = realisations;
+    options.explicit_slowdown = explicit_slowdown;
     const bool wants_calibration =
         names.empty() || std::find(names.begin(), names.end(), "calibration") != names.end();
     if (full && wants_calibration)
@@ -1021,6 +1022,13 @@ int main(int argc, char** argv) {
                      "quasi_static_agreement: realisations per case (default 4, 20 with "
                      "--full), to cut a --full run to the time it has")
         ->check(CLI::PositiveNumber);
+    double explicit_slowdown = 1.0;
+    validate
+        ->add_option("--explicit-slowdown", explicit_slowdown,
+                     "quasi_static_agreement: the explicit runs load this many times more "
+                     "slowly (loading.duration times it; default 1, the cases' own rate): a "
+                     "slower explicit run is closer to the quasi-static limit, and longer")
+        ->check(CLI::Range(1.0, 100.0));
 
     auto* config = app.add_subcommand("config", "Show configuration keys");
     bool show_defaults = false;
@@ -1086,7 +1094,7 @@ int main(int argc, char** argv) {
                     std::printf("%-18s %s\n", c.name.c_str(), c.description.c_str());
                 return 0;
             }
-            return validate_command(names, validate_json, full, realisations);
+            return validate_command(names, validate_json, full, realisations, explicit_slowdown);
         }
         if (*config) {
             if (!check_path.empty()) {

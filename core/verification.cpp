@@ -475,7 +475,8 @@ std::vector<VerificationResult> verify_fibre_competition(const RunSettings& sing
 
 std::vector<VerificationResult> verify_quasi_static_agreement(const RunSettings& single_fibre,
                                                               const RunSettings& plate,
-                                                              std::int64_t realisations) {
+                                                              std::int64_t realisations,
+                                                              double explicit_slowdown) {
     // The agreement: per case, the mean first-failure load of the quasi-static runs
     // within 2 % of the explicit runs' on the same seeds, the initiation sites within one mean
     // diameter in at least 90 % of them; the peak loads' agreement is reported (tolerance 1:
@@ -512,6 +513,7 @@ std::vector<VerificationResult> verify_quasi_static_agreement(const RunSettings&
         s.loading.solver = "quasi-static";
         const FractureResult q = run_to_failure(s, specimen);
         s.loading.solver = "dynamic";
+        s.loading.duration *= explicit_slowdown;
         const FractureResult e = run_to_failure(s, specimen);
         Pair& r = pairs[i];
         r.qs_initiation = q.report.first_matrix_failure_load;
@@ -545,6 +547,10 @@ std::vector<VerificationResult> verify_quasi_static_agreement(const RunSettings&
                       (qy - cy) / diameter, (ex - cx) / diameter, (ey - cy) / diameter, r.mirrored);
         r.text = text;
     }
+    char slowdown_note[64] = "";
+    if (explicit_slowdown != 1.0)
+        std::snprintf(slowdown_note, sizeof slowdown_note,
+                      ", explicit loading %g times slower than the case's", explicit_slowdown);
     std::vector<VerificationResult> out;
     for (std::size_t c = 0; c < cases.size(); ++c) {
         const std::string& label = cases[c].first;
@@ -565,7 +571,7 @@ std::vector<VerificationResult> verify_quasi_static_agreement(const RunSettings&
         const double n = static_cast<double>(realisations);
         out.push_back(judged("quasi_static_agreement." + label + ".initiation",
                              "mean first-failure load, quasi-static over explicit [-] (n = " +
-                                 std::to_string(realisations) + ")",
+                                 std::to_string(realisations) + slowdown_note + ")",
                              qs_initiation / ex_initiation, 1.0, 0.02));
         const double share = static_cast<double>(same_site) / n;
         out.push_back({"quasi_static_agreement." + label + ".site",
@@ -680,7 +686,8 @@ std::vector<VerificationCase> verification_cases(const RunSettings& defaults,
                  small_case(options.cases.at("single_fibre"), options), plate,
                  options.realisations > 0 ? options.realisations
                  : options.full           ? 20
-                                          : 4);
+                                          : 4,
+                 options.explicit_slowdown);
          }},
         {"kirsch",
          "plate with a hole (a/W = 0.1), elastic: concentration, angle and decay of sigma_h at "

@@ -81,6 +81,8 @@ struct VerificationOptions {
     // quasi_static_agreement: realisations per case (0: 4, or 20 with `full`), for a --full run
     // cut to what the time allows
     std::int64_t realisations = 0;
+    // quasi_static_agreement: the explicit runs' loading.duration times this (≥ 1)
+    double explicit_slowdown = 1.0;
     // --full calibration: each shipped calibration config with its material file applied.
     std::vector<RunSettings> calibrated;
     // The shipped cases by name (configs/cases/NAME.toml), read by the caller: the failure
@@ -109,10 +111,12 @@ std::vector<VerificationResult> verify_fibre_competition(const RunSettings& sing
 // the share of realisations whose first failure is within one mean diameter (at least 90 %),
 // and the mean peak-load ratio (reported only); beside them, reported only, the share within one
 // diameter of the other site or of its mirror image through the centre line, and both sites of
-// every realisation.
+// every realisation. The explicit runs load over `explicit_slowdown` times the cases'
+// loading.duration.
 std::vector<VerificationResult> verify_quasi_static_agreement(const RunSettings& single_fibre,
                                                               const RunSettings& plate,
-                                                              std::int64_t realisations);
+                                                              std::int64_t realisations,
+                                                              double explicit_slowdown = 1.0);
 std::vector<VerificationCase> verification_cases(const RunSettings& defaults,
                                                  const VerificationOptions& options = {});
 
