@@ -571,39 +571,34 @@ TEST_F(ReferencePacking, StatsAreConsistent) {
     EXPECT_EQ(st.sigma_parameter, s.radius_cov); // correct_cov off
 }
 
-TEST_F(ReferencePacking, SameSeedGivesIdenticalBytes) {
-    const cdem::Packing again =
-        cdem::generate_packing(reference_settings(seed_), density, thickness);
-    const auto& a = packing_->particles;
+// Positions, radii, box and statistics of two packings, byte for byte.
+void expect_same_packing(const cdem::Packing& again, const cdem::Packing& reference) {
+    const auto& a = reference.particles;
     const auto& b = again.particles;
     ASSERT_EQ(a.size(), b.size());
     const std::size_t bytes = a.size() * sizeof(double);
     EXPECT_EQ(std::memcmp(a.x.data(), b.x.data(), bytes), 0);
     EXPECT_EQ(std::memcmp(a.y.data(), b.y.data(), bytes), 0);
     EXPECT_EQ(std::memcmp(a.radius.data(), b.radius.data(), bytes), 0);
-    EXPECT_EQ(again.width, packing_->width);
-    EXPECT_EQ(again.height, packing_->height);
-    EXPECT_EQ(again.stats.collisions, packing_->stats.collisions);
-    EXPECT_EQ(again.stats.events, packing_->stats.events);
-    EXPECT_EQ(again.stats.compacity, packing_->stats.compacity);
+    EXPECT_EQ(again.width, reference.width);
+    EXPECT_EQ(again.height, reference.height);
+    EXPECT_EQ(again.stats.collisions, reference.stats.collisions);
+    EXPECT_EQ(again.stats.events, reference.stats.events);
+    EXPECT_EQ(again.stats.compacity, reference.stats.compacity);
+}
+
+TEST_F(ReferencePacking, SameSeedGivesIdenticalBytes) {
+    expect_same_packing(cdem::generate_packing(reference_settings(seed_), density, thickness),
+                        *packing_);
 }
 
 // The neighbour scan runs on lanes; the packing must not depend on their width.
 TEST_F(ReferencePacking, IsTheSameBytesAtBothLaneWidths) {
     if (!cdem::lanes::avx2_available())
         GTEST_SKIP() << "no AVX2: one lane width only";
-    const int other = cdem::lanes::width_in_use() == 4 ? 2 : 4;
-    LaneWidth forced(other);
-    const cdem::Packing again =
-        cdem::generate_packing(reference_settings(seed_), density, thickness);
-    const auto& a = packing_->particles;
-    const auto& b = again.particles;
-    ASSERT_EQ(a.size(), b.size());
-    const std::size_t bytes = a.size() * sizeof(double);
-    EXPECT_EQ(std::memcmp(a.x.data(), b.x.data(), bytes), 0);
-    EXPECT_EQ(std::memcmp(a.y.data(), b.y.data(), bytes), 0);
-    EXPECT_EQ(std::memcmp(a.radius.data(), b.radius.data(), bytes), 0);
-    EXPECT_EQ(again.stats.events, packing_->stats.events);
+    LaneWidth forced(cdem::lanes::width_in_use() == 4 ? 2 : 4);
+    expect_same_packing(cdem::generate_packing(reference_settings(seed_), density, thickness),
+                        *packing_);
 }
 
 TEST_F(ReferencePacking, DifferentSeedGivesADifferentPacking) {
