@@ -27,7 +27,10 @@
 // with and without AVX breaks the ABI (garbage results, not a crash). Unoptimised code
 // therefore runs the two-lane path, which gives the same bits. (The sanitizer preset compiles
 // the libraries at -O1, with the four-lane path, and the test files at -O0, without it.)
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && defined(__OPTIMIZE__)
+// GCC only: Clang checks a template's calls of the target("avx2") helpers before inlining it
+// into a target("avx2") function, and refuses them as ABI changes; under Clang (the fuzz build)
+// every loop runs the two-lane path, the same bits.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__OPTIMIZE__)
 #include <immintrin.h>
 #define CDEM_LANES_AVX2 1 // a four-lane path compiled with target("avx2"), chosen at run time
 #endif

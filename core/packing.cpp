@@ -493,11 +493,7 @@ template <class V>
     }
 }
 
-// GCC only: Clang checks the template's calls of the four-lane helpers before inlining them
-// into the target("avx2") function, and refuses them (the fuzz build uses Clang); it runs the
-// two-lane path, the same bits.
-#if defined(CDEM_LANES_AVX2) && !defined(__clang__)
-#define CDEM_PACKING_AVX2 1
+#if defined(CDEM_LANES_AVX2)
 [[gnu::target("avx2"), gnu::flatten]] void collision_times_avx2(const PairLanes& c, double scale,
                                                                 double growth, std::size_t n) {
     collision_times_lanes<lanes::f64x4>(c, scale, growth, n);
@@ -505,7 +501,7 @@ template <class V>
 #endif
 
 void pair_collision_times(const PairLanes& pairs, double scale, double growth, std::size_t n) {
-#if defined(CDEM_PACKING_AVX2)
+#if defined(CDEM_LANES_AVX2)
     if (lanes::width_in_use() == 4)
         return collision_times_avx2(pairs, scale, growth, n);
 #endif
