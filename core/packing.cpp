@@ -318,7 +318,7 @@ class System {
                     n += k != i; // i itself is written and overwritten
                 }
             }
-        pair_collision_times(near, s, growth_, n);
+        neighbour_collision_times(near, s, growth_, n);
         for (std::size_t q = 0; q < n; ++q) {
             const double tau = near.tau[q];
             const std::int32_t k = near.id[q];
@@ -442,7 +442,8 @@ class System {
     }
 
     // The neighbours' collision times, c.tau[q] = pair_collision_time of candidate q.
-    void pair_collision_times(PairCandidates& c, double scale, double growth, std::size_t n) const {
+    void neighbour_collision_times(PairCandidates& c, double scale, double growth,
+                                   std::size_t n) const {
         // whole registers: the lanes past n read the zeros of a never-touching pair
         const std::size_t padded = (n + 3) / 4 * 4;
         for (std::size_t q = n; q < padded; ++q)

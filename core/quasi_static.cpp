@@ -175,7 +175,12 @@ NetworkStiffness::NetworkStiffness(const Model& m, const std::vector<std::int32_
     diagonal_.resize(static_cast<std::size_t>(free_));
     for (std::int64_t f = 0; f < free_; ++f)
         diagonal_[static_cast<std::size_t>(f)] = position(f, f);
-    // The terms of each value position, bond by bond: counted, then filled in bond order.
+    // The terms of each value position, bond by bond: counted, then filled in bond order. A
+    // term is coded bond · 36 + entry in 32 bits.
+    if (b.size() > std::numeric_limits<std::uint32_t>::max() / 36)
+        throw std::invalid_argument("NetworkStiffness: " + std::to_string(b.size()) +
+                                    " bonds; the quasi-static solver takes at most " +
+                                    std::to_string(std::numeric_limits<std::uint32_t>::max() / 36));
     const auto positions = static_cast<std::size_t>(k_.nonZeros());
     term_start_.assign(positions + 1, 0);
     for (const std::int32_t at : slot_)
