@@ -181,6 +181,14 @@ TEST_F(Cli, ValidateJsonListsEveryCase) {
     EXPECT_EQ(run("validate no_such_case").status, 2);
 }
 
+// A slowdown below one would load the explicit reference faster than the case, not closer to
+// the quasi-static limit: refused before any run, naming the option, the value and the range.
+TEST_F(Cli, ExplicitSlowdownBelowOneIsExitTwo) {
+    const auto r = run("validate quasi_static_agreement --explicit-slowdown 0.5");
+    EXPECT_EQ(r.status, 2);
+    EXPECT_CONTAINS(r.output, "--explicit-slowdown: Value 0.5 not in range 1");
+}
+
 TEST_F(Cli, ConfigDefaultsIsAValidConfigWithEveryKey) {
     const auto r = run("config --defaults");
     ASSERT_EQ(r.status, 0);
