@@ -8,6 +8,7 @@
 #include "core/feasibility.hpp"
 #include "core/fracture.hpp"
 #include "core/parallel.hpp"
+#include "core/report_fields.hpp"
 #include "core/tools.hpp"
 #include "core/uniaxial_tension.hpp"
 #include "core/verification.hpp"
@@ -24,6 +25,7 @@
 #include "studies/study.hpp"
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include <spawn.h>
 #include <sys/wait.h>
@@ -40,6 +42,7 @@
 #include <sstream>
 #include <thread>
 #include <tuple>
+#include <variant>
 
 namespace {
 
@@ -146,10 +149,6 @@ void write_picture(const std::string& png, const cdem::FractureResult& r,
     cdem::io::write_crack_picture(png, picture);
 }
 
-std::string json_load(double v) {
-    return std::isnan(v) ? "null" : json_number(v);
-}
-
 int failure_command(const cdem::RunSettings& settings, cdem::Specimen specimen,
                     const std::string& output, const std::string& png, bool json, bool quiet) {
     const std::vector<cdem::Circle> fibres = specimen.fibres.fibres, holes = specimen.holes;
@@ -177,41 +176,16 @@ int failure_command(const cdem::RunSettings& settings, cdem::Specimen specimen,
     const double bond_steps =
         static_cast<double>(r.final_state.bonds.size()) * static_cast<double>(q.steps);
     if (json) {
-        std::cout << "{\"output\": \"" << output << "\", \"status\": \"" << q.status
-                  << "\", \"disks\": " << r.final_state.particles.size()
-                  << ", \"bonds\": " << r.final_state.bonds.size() << ", \"steps\": " << q.steps
-                  << ", \"seconds\": " << json_number(seconds)
-                  << ", \"ns_per_bond_step\": " << json_number(1e9 * seconds / bond_steps)
-                  << ", \"peak_load\": " << json_number(q.peak_load)
-                  << ", \"displacement_at_peak\": " << json_number(q.displacement_at_peak)
-                  << ", \"first_matrix_failure_load\": " << json_load(q.first_matrix_failure_load)
-                  << ", \"first_interface_onset_load\": " << json_load(q.first_interface_onset_load)
-                  << ", \"first_interface_break_load\": " << json_load(q.first_interface_break_load)
-                  << ", \"first_mechanism\": \"" << q.first_mechanism << "\""
-                  << ", \"main_dissipation\": \"" << q.main_dissipation << "\""
-                  << ", \"failed_disks\": " << q.failed_disks
-                  << ", \"broken_matrix_bonds\": " << q.broken_matrix_bonds
-                  << ", \"broken_interface_bonds\": " << q.broken_interface_bonds
-                  << ", \"broken_fibre_bonds\": " << q.broken_fibre_bonds
-                  << ", \"fracture_energy\": " << json_number(q.fracture_energy)
-                  << ", \"interface_energy\": " << json_number(q.interface_energy)
-                  << ", \"debonded_fraction_at_peak\": " << json_number(q.debonded_fraction_at_peak)
-                  << ", \"energy_balance_error\": " << json_number(q.energy_balance_error)
-                  << ", \"cracks\": " << q.cracks
-                  << ", \"main_crack_disks\": " << q.main_crack_disks
-                  << ", \"main_crack_bonds\": " << q.main_crack_bonds
-                  << ", \"main_crack_length\": " << json_load(q.main_crack_length)
-                  << ", \"main_crack_tortuosity\": " << json_load(q.main_crack_tortuosity)
-                  << ", \"main_crack_angle\": " << json_load(q.main_crack_angle)
-                  << ", \"main_crack_orientation\": " << json_load(q.main_crack_orientation)
-                  << ", \"initiation_x\": " << json_load(q.initiation_x)
-                  << ", \"initiation_y\": " << json_load(q.initiation_y)
-                  << ", \"initiation_load\": " << json_load(q.initiation_load)
-                  << ", \"initiation_on\": \"" << q.initiation_on << "\""
-                  << ", \"initiation_angle\": " << json_load(q.initiation_angle)
-                  << ", \"initiation_polar_angle\": " << json_load(q.initiation_polar_angle)
-                  << ", \"initiation_distance\": " << json_load(q.initiation_distance)
-                  << ", \"events\": " << r.events.size() << "}\n";
+        nlohmann::ordered_json o;
+        o["output"] = output;
+        o["disks"] = r.final_state.particles.size();
+        o["bonds"] = r.final_state.bonds.size();
+        o["seconds"] = seconds;
+        o["ns_per_bond_step"] = 1e9 * seconds / bond_steps;
+        for (const cdem::ReportField& f : cdem::report_fields())
+            std::visit([&](auto member) { o[f.name] = q.*member; }, f.member);
+        o["events"] = r.events.size();
+        std::cout << o.dump() << "\n";
         return 0;
     }
     std::printf("loading to failure: %s after %lld steps (%.1f s, %.1f ns per bond-step)\n",
@@ -232,13 +206,20 @@ int failure_command(const cdem::RunSettings& settings, cdem::Specimen specimen,
                 "%.3g %%\n",
                 q.fracture_energy, q.interface_energy, q.main_dissipation.c_str(),
                 100.0 * q.energy_balance_error);
+    std::printf("  debonded interface: %.3g at the peak, %.3g at the end; %lld fibres over %g deg "
+                "or more (longest %.0f deg); interface share of the fracture work %.3g\n",
+                q.debonded_fraction_at_peak, q.debonded_fraction_at_end,
+                static_cast<long long>(q.debonded_fibres), settings.failure.debond_arc,
+                q.largest_debonded_arc, q.energy_partition);
     std::printf("  cracks %lld; main crack: %lld failed disks, %lld broken bonds, length %.4g m, "
                 "tortuosity %.3g, %.1f deg to the load axis\n",
                 static_cast<long long>(q.cracks), static_cast<long long>(q.main_crack_disks),
                 static_cast<long long>(q.main_crack_bonds), q.main_crack_length,
                 q.main_crack_tortuosity, q.main_crack_angle);
-    std::printf("  initiation at (%.4g, %.4g) m under %.6g N", q.initiation_x, q.initiation_y,
-                q.initiation_load);
+    std::printf("  main crack along fibre interfaces over %.3g of its path, linking %lld fibres\n",
+                q.main_crack_interface_fraction, static_cast<long long>(q.main_crack_fibres));
+    std::printf("  initiation at (%.4g, %.4g) m under %.6g N (%.4g MPa nominal)", q.initiation_x,
+                q.initiation_y, q.initiation_load, 1e-6 * q.initiation_stress);
     if (q.initiation_on != "none")
         std::printf(", on the %s at %.1f deg from the load axis, %.3g m from its edge",
                     q.initiation_on.c_str(), q.initiation_angle, q.initiation_distance);
@@ -748,7 +729,8 @@ int stats_command(const StatsArguments& a, bool json) {
     const auto file = cdem::io::study_file_of(a.dir);
     std::cout << cdem::study::to_text(s) << "\nwritten: " << file.string() << " (/stats), "
               << (file.parent_path() / "stats").string()
-              << "/{stats.json, quantities.csv, outcomes.csv, comparisons.csv, convergence.csv}\n";
+              << "/{stats.json, quantities.csv, proportions.csv, comparisons.csv, "
+                 "proportion_comparisons.csv, convergence.csv}\n";
     return 0;
 }
 
@@ -945,6 +927,10 @@ int main(int argc, char** argv) {
                       "relative half-width of the mean's interval the realisations needed aim at")
             ->capture_default_str()
             ->check(CLI::Range(0.001, 1.0));
+        c->add_option("--proportion-precision", stats_arguments.options.proportion_half_width,
+                      "half-width of a proportion's interval the realisations needed aim at")
+            ->capture_default_str()
+            ->check(CLI::Range(0.001, 0.5));
         c->add_option("--map-columns", stats_arguments.options.map_columns,
                       "damage-map cells across the specimen's width")
             ->capture_default_str()
@@ -953,8 +939,10 @@ int main(int argc, char** argv) {
     auto* stats = app.add_subcommand(
         "stats", "Statistics of a study across its realisations: per case/variant the "
                  "distributions (summary, bootstrap CIs, Weibull/normal/log-normal fits), the "
-                 "first mechanism, crack angles, damage maps, convergence, variance shares, and "
-                 "comparisons between arrangements; tables on the terminal, written to "
+                 "debonding-matrix competition (first mechanism, energy partition, debonded "
+                 "fractions, crack path along the interfaces), crack angles, damage maps, "
+                 "convergence, variance shares, comparisons between arrangements and "
+                 "interfaces, and the two-factor view; tables on the terminal, written to "
                  "study.h5 (/stats) and STUDY_DIR/stats/ (JSON, CSV)");
     add_stats_options(stats);
     bool stats_json = false;

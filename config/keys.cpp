@@ -429,6 +429,15 @@ std::vector<Key> declare_keys(RunSettings& s) {
                "(core/crack.hpp), besides those the broken bonds join: a crack that skips a disk "
                "or two stays one crack; 0 = the bonds alone",
                between(0.0, 1e3)),
+        number("failure.debond_arc", &s.failure.debond_arc, 30.0, "deg",
+               "a fibre counts as debonded when its longest run of broken interface bonds "
+               "spans at least this arc of its circumference (core/debonding.hpp)",
+               between(0.0, 360.0)),
+        number("failure.interface_band", &s.failure.interface_band, 1.0, "mean diameters",
+               "a point of the main crack's path this close to a fibre's edge runs along the "
+               "interface, farther out through the matrix (core/debonding.hpp): the broken "
+               "interface bonds and the first row of matrix disks lie within one diameter",
+               between(0.0, 1e3)),
         number("failure.energy_blowup", &s.failure.energy_blowup, 10.0, "1",
                "the run is unstable (status, not a crash) when the kinetic energy exceeds this "
                "times the external work",

@@ -20,6 +20,7 @@ add_library(cdem_core
   voronoi.cpp
   contact.cpp
   crack.cpp
+  debonding.cpp
   tools.cpp
   state_check.cpp
   feasibility.cpp

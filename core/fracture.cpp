@@ -2,6 +2,7 @@
 
 #include "bonding.hpp"
 #include "contact.hpp"
+#include "debonding.hpp"
 #include "interface.hpp"
 #include "mesoscale.hpp"
 #include "quasi_static.hpp"
@@ -171,6 +172,48 @@ void describe_cracks(FractureResult& out, const RunSettings& s, const Model& m, 
         r.initiation_polar_angle = c.initiation_polar_angle;
         r.initiation_distance = c.initiation_distance;
     }
+}
+
+namespace {
+
+// The area a load is divided by for its nominal stress (FractureReport::nominal_area).
+double nominal_area(const RunSettings& s, LoadCase kind, double width, double height) {
+    const double e = s.specimen.thickness;
+    switch (kind) {
+    case LoadCase::tension:
+        return height * e;
+    case LoadCase::bending:
+        return 2.0 * e * height / (3.0 * s.test_case.span);
+    case LoadCase::indentation:
+        return width * e;
+    }
+    return not_yet;
+}
+
+} // namespace
+
+void describe_competition(FractureResult& out, const RunSettings& s, const Model& m, LoadCase kind,
+                          const std::vector<Circle>& fibres) {
+    FractureReport& r = out.report;
+    const double radius = mean_radius(m.particles);
+    const Crack* main = out.cracks.cracks.empty() ? nullptr : &out.cracks.cracks.front();
+    const std::vector<double> none;
+    const DebondingMeasures d = debonding_measures(
+        m.particles, m.bonds, fibres, main ? main->path_x : none, main ? main->path_y : none,
+        {s.failure.debond_arc, s.failure.interface_band * 2.0 * radius, 0.25 * radius});
+    r.debonded_fraction_at_end = d.debonded_fraction;
+    r.damaged_interface_fraction = d.damaged_fraction;
+    const double dissipated = r.interface_energy + r.fracture_energy;
+    r.energy_partition = dissipated > 0.0 ? r.interface_energy / dissipated : not_yet;
+    r.debonded_fibres = d.debonded_fibres;
+    r.largest_debonded_arc = d.largest_debonded_arc;
+    r.main_crack_interface_fraction = main ? d.path_interface_fraction : not_yet;
+    r.main_crack_fibres = d.linked_fibres;
+    r.nominal_area = nominal_area(s, kind, out.width, out.height);
+    r.peak_stress = r.peak_load / r.nominal_area;
+    r.first_matrix_failure_stress = r.first_matrix_failure_load / r.nominal_area;
+    r.first_interface_onset_stress = r.first_interface_onset_load / r.nominal_area;
+    r.initiation_stress = r.initiation_load / r.nominal_area;
 }
 
 LoadCase load_case(const std::string& kind) {
@@ -523,6 +566,7 @@ FractureResult run_to_failure(const RunSettings& s, Specimen specimen, const Pro
 
     finish_report(out, m, interface_bonds, broken_interface_at_peak);
     describe_cracks(out, s, m, kind, holes, fibres);
+    describe_competition(out, s, m, kind, fibres);
     captures.push_back(capture("final"));
     // The snapshots' stresses: the bonds' rest state is constant, their state and damage are
     // the snapshot's.

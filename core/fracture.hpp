@@ -64,7 +64,27 @@ struct FractureReport {
     std::int64_t failed_disks, broken_matrix_bonds, broken_interface_bonds, broken_fibre_bonds;
     double fracture_energy, interface_energy; // dissipated per mechanism [J]
     double debonded_fraction_at_peak;         // broken / all interface bonds at the peak
-    double energy_balance_error;              // |W − (U + K + D)| / W at the end
+    double debonded_fraction_at_end;          // the same at the end of the run
+    double damaged_interface_fraction;        // damaged (D > 0) or broken at the end
+    // interface_energy / (interface_energy + fracture_energy): the share of the fracture work
+    // the interfaces took (NaN when nothing was dissipated)
+    double energy_partition;
+    // The fibres' debonding and the main crack's relation to them (core/debonding.hpp): fibres
+    // debonded over at least failure.debond_arc, the longest debonded arc [°], the fraction of
+    // the main crack's path within failure.interface_band of a fibre's edge and the fibres its
+    // path links (NaN and 0 with no main crack).
+    std::int64_t debonded_fibres;
+    double largest_debonded_arc;
+    double main_crack_interface_fraction;
+    std::int64_t main_crack_fibres;
+    // The loads as nominal stresses: load / nominal_area [Pa], with nominal_area [m²] the
+    // specimen's section across the load (height × thickness) in tension, 2 e H²/(3 S) in
+    // 3-point bending (beam theory's largest stress 3 F S/(2 e H²)), width × thickness under the
+    // indenter.
+    double nominal_area;
+    double peak_stress, first_matrix_failure_stress, first_interface_onset_stress,
+        initiation_stress;
+    double energy_balance_error; // |W − (U + K + D)| / W at the end
     std::int64_t steps, contact_builds;
     // The crack geometry (core/crack.hpp) of the main crack, cracks[0] of the pattern: the
     // largest connected group of failed disks and broken bonds. NaN (and 0 counts) if nothing
@@ -149,6 +169,10 @@ void describe_cracks(FractureResult& out, const RunSettings& s, const Model& m, 
 // solvers start from it): status "max_strain", no first-event loads (NaN), mechanism "none",
 // no disk failed, no bond broken.
 void start_record(FractureResult& out, std::size_t disks, std::size_t bonds);
+// The debonding–matrix competition of the final state `m` (core/debonding.hpp) and the loads as
+// nominal stresses, in out.report; after describe_cracks (it reads the main crack's path).
+void describe_competition(FractureResult& out, const RunSettings& s, const Model& m, LoadCase kind,
+                          const std::vector<Circle>& fibres);
 // The report's totals from the last curve sample and the final bond states: energy balance,
 // energies per mechanism, broken bonds per family, failed disks, debonded fraction at the peak,
 // steps and contact builds.

@@ -1297,6 +1297,7 @@ FractureResult run_quasi_static(const RunSettings& s, Specimen specimen, const P
         progress(1000, 1000);
     finish_report(out, m, static_cast<std::int64_t>(interface.size()), broken_interface_at_peak);
     describe_cracks(out, s, m, kind, holes, fibres);
+    describe_competition(out, s, m, kind, fibres);
     snapshot("final");
     out.stresses = out.snapshots.back().stresses;
     QuasiStaticStats stats = solver.stats();

@@ -133,6 +133,9 @@ struct FailureSettings {
     double stop_load_drop;    // stop once the load is below this fraction of the peak
     double energy_blowup;     // unstable when kinetic energy exceeds this × the external work
     double crack_link;        // failed disks this close are one crack [mean diameters]
+    double debond_arc;        // a fibre is debonded over at least this arc [°]
+    double interface_band;    // a crack point this close to a fibre's edge runs along it
+                              // [mean diameters]
 };
 
 // The case a failure run loads (MODEL.md §8): uniaxial tension through the boundary sets of

@@ -4,9 +4,12 @@
 #include "layout.hpp"
 #include "particles_h5.hpp"
 
+#include "core/report_fields.hpp"
+
 #include <sstream>
 #include <string>
 #include <utility>
+#include <variant>
 
 namespace cdem::io {
 
@@ -68,40 +71,8 @@ void write_events(hid_t file, const FractureResult& r) {
 
 void write_report(hid_t file, const FractureResult& r) {
     const Handle g = h5::create_group(file, layout::summary);
-    const FractureReport& q = r.report;
-    h5::attribute(g.id(), "status", q.status);
-    h5::attribute(g.id(), "message", q.message);
-    h5::attribute(g.id(), "peak_load", q.peak_load);
-    h5::attribute(g.id(), "displacement_at_peak", q.displacement_at_peak);
-    h5::attribute(g.id(), "first_matrix_failure_load", q.first_matrix_failure_load);
-    h5::attribute(g.id(), "first_interface_onset_load", q.first_interface_onset_load);
-    h5::attribute(g.id(), "first_interface_break_load", q.first_interface_break_load);
-    h5::attribute(g.id(), "first_mechanism", q.first_mechanism);
-    h5::attribute(g.id(), "main_dissipation", q.main_dissipation);
-    h5::attribute(g.id(), "failed_disks", q.failed_disks);
-    h5::attribute(g.id(), "broken_matrix_bonds", q.broken_matrix_bonds);
-    h5::attribute(g.id(), "broken_interface_bonds", q.broken_interface_bonds);
-    h5::attribute(g.id(), "broken_fibre_bonds", q.broken_fibre_bonds);
-    h5::attribute(g.id(), "fracture_energy", q.fracture_energy);
-    h5::attribute(g.id(), "interface_energy", q.interface_energy);
-    h5::attribute(g.id(), "debonded_fraction_at_peak", q.debonded_fraction_at_peak);
-    h5::attribute(g.id(), "energy_balance_error", q.energy_balance_error);
-    h5::attribute(g.id(), "steps", q.steps);
-    h5::attribute(g.id(), "cracks", q.cracks);
-    h5::attribute(g.id(), "main_crack_disks", q.main_crack_disks);
-    h5::attribute(g.id(), "main_crack_bonds", q.main_crack_bonds);
-    h5::attribute(g.id(), "main_crack_length", q.main_crack_length);
-    h5::attribute(g.id(), "main_crack_tortuosity", q.main_crack_tortuosity);
-    h5::attribute(g.id(), "main_crack_angle", q.main_crack_angle);
-    h5::attribute(g.id(), "main_crack_orientation", q.main_crack_orientation);
-    h5::attribute(g.id(), "initiation_x", q.initiation_x);
-    h5::attribute(g.id(), "initiation_y", q.initiation_y);
-    h5::attribute(g.id(), "initiation_load", q.initiation_load);
-    h5::attribute(g.id(), "initiation_step", q.initiation_step);
-    h5::attribute(g.id(), "initiation_on", q.initiation_on);
-    h5::attribute(g.id(), "initiation_angle", q.initiation_angle);
-    h5::attribute(g.id(), "initiation_distance", q.initiation_distance);
-    h5::attribute(g.id(), "initiation_polar_angle", q.initiation_polar_angle);
+    for (const ReportField& f : report_fields())
+        std::visit([&](auto member) { h5::attribute(g.id(), f.name, r.report.*member); }, f.member);
     h5::attribute(g.id(), "time_step", r.time_step);
 }
 

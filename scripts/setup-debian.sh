@@ -9,7 +9,7 @@ packages=(
   g++ cmake ninja-build pkg-config git
   # core and command line
   libeigen3-dev libboost-dev libboost-random-dev libboost-math-dev
-  libhdf5-dev hdf5-tools libtomlplusplus-dev libcli11-dev zlib1g-dev
+  libhdf5-dev hdf5-tools libtomlplusplus-dev libcli11-dev nlohmann-json3-dev zlib1g-dev
   xtensor-dev xtl-dev
   libomp-dev libopenmpi-dev openmpi-bin
   # tests and benchmarks

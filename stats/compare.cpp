@@ -3,6 +3,7 @@
 #include "stats/descriptive.hpp"
 #include "stats/kolmogorov.hpp"
 
+#include <boost/math/distributions/chi_squared.hpp>
 #include <boost/math/distributions/normal.hpp>
 #include <boost/multiprecision/cpp_int.hpp>
 
@@ -327,6 +328,44 @@ Wilcoxon wilcoxon_signed_rank(std::span<const double> x, std::span<const double>
         std::isfinite(z)
             ? std::min(1.0, 2.0 * boost::math::cdf(boost::math::complement(normal, std::abs(z))))
             : 1.0;
+    return r;
+}
+
+KruskalWallis kruskal_wallis(const std::vector<std::vector<double>>& groups) {
+    KruskalWallis r;
+    std::vector<std::pair<double, std::size_t>> pooled; // value, group
+    std::vector<double> size;
+    for (const std::vector<double>& g : groups) {
+        const std::size_t before = pooled.size();
+        for (const double v : g)
+            if (!std::isnan(v))
+                pooled.emplace_back(v, size.size());
+        if (pooled.size() > before)
+            size.push_back(static_cast<double>(pooled.size() - before));
+    }
+    r.groups = size.size();
+    r.n = pooled.size();
+    r.h = r.p_value = nan;
+    if (r.groups < 2)
+        return r;
+    std::sort(pooled.begin(), pooled.end());
+    std::vector<double> sorted(pooled.size()), rank;
+    for (std::size_t i = 0; i < pooled.size(); ++i)
+        sorted[i] = pooled[i].first;
+    const double tie_term = midranks_sorted(sorted, rank);
+    std::vector<double> rank_sum(r.groups, 0.0);
+    for (std::size_t i = 0; i < pooled.size(); ++i)
+        rank_sum[pooled[i].second] += rank[i];
+    const auto n = static_cast<double>(r.n);
+    const double correction = 1.0 - tie_term / (n * n * n - n);
+    if (!(correction > 0.0))
+        return r; // all values equal
+    double sum = 0.0;
+    for (std::size_t g = 0; g < r.groups; ++g)
+        sum += rank_sum[g] * rank_sum[g] / size[g];
+    r.h = (12.0 / (n * (n + 1.0)) * sum - 3.0 * (n + 1.0)) / correction;
+    const boost::math::chi_squared_distribution<double> law(static_cast<double>(r.groups - 1));
+    r.p_value = boost::math::cdf(boost::math::complement(law, std::max(r.h, 0.0)));
     return r;
 }
 

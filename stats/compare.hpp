@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <limits>
 #include <span>
+#include <vector>
 
 namespace cdem::stats {
 
@@ -132,5 +133,18 @@ Wilcoxon wilcoxon_signed_rank(std::span<const double> x, std::span<const double>
 // exact integers in doubles for n ≤ 53 (so the p-value is exact up to one rounding); n ≤ 1000,
 // else NaN.
 double wilcoxon_exact_p(std::size_t n, double w_plus);
+
+// Kruskal–Wallis H test of k independent samples (Kruskal & Wallis 1952, JASA 47, 583–621), as
+// scipy.stats.kruskal(*groups): the pooled values ranked (ties share their mean rank),
+// H = [12 / (N(N + 1)) Σ R_g² / n_g − 3 (N + 1)] / (1 − Σ(t³ − t) / (N³ − N)) over the tie groups
+// of sizes t, p = P(χ²_{k−1} ≥ H) (Boost.Math). NaN values are dropped and so are the groups
+// left empty; k is the groups kept. With fewer than two groups, or all values equal, h = NaN and
+// p = NaN (SciPy raises or returns NaN there).
+struct KruskalWallis {
+    std::size_t groups = 0, n = 0;
+    double h = 0.0;
+    double p_value = 1.0;
+};
+KruskalWallis kruskal_wallis(const std::vector<std::vector<double>>& groups);
 
 } // namespace cdem::stats

@@ -207,9 +207,9 @@ std::string_view family_name(Family f) {
     return "unknown";
 }
 
-FitComparison compare_fits(std::span<const double> sample) {
+FitComparison compare_fits(std::span<const double> sample, double level) {
     FitComparison c;
-    c.weibull = weibull_fit(sample);
+    c.weibull = weibull_fit(sample, level);
     c.normal = normal_fit(sample);
     c.lognormal = lognormal_fit(sample);
     c.aic_weibull = aic(c.weibull.log_likelihood, 2);

@@ -77,7 +77,7 @@ enum class Family { weibull, normal, lognormal };
 std::string_view family_name(Family f);
 
 // The three two-parameter fits of a positive sample and the family of lowest AIC (with equal
-// parameter counts, the highest likelihood).
+// parameter counts, the highest likelihood); the Weibull parameters' intervals at `level`.
 struct FitComparison {
     WeibullFit weibull;
     NormalFit normal;
@@ -85,6 +85,6 @@ struct FitComparison {
     double aic_weibull = 0.0, aic_normal = 0.0, aic_lognormal = 0.0;
     Family best = Family::weibull;
 };
-FitComparison compare_fits(std::span<const double> sample);
+FitComparison compare_fits(std::span<const double> sample, double level);
 
 } // namespace cdem::stats

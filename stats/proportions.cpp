@@ -1,10 +1,12 @@
 #include "stats/proportions.hpp"
 
+#include <boost/math/distributions/binomial.hpp>
 #include <boost/math/distributions/hypergeometric.hpp>
 #include <boost/math/distributions/normal.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 #include <stdexcept>
 
@@ -23,6 +25,25 @@ Interval wilson_interval(long long k, long long n, double level) {
     const double centre = (2.0 * fn * p + z * z) / denominator;
     const double delta = z / denominator * std::sqrt(4.0 * fn * p * q + z * z);
     return {k == 0 ? 0.0 : centre - delta, k == n ? 1.0 : centre + delta};
+}
+
+std::size_t proportion_realisations_needed(double p, double half_width, double level) {
+    if (!(p >= 0.0 && p <= 1.0) || !(half_width > 0.0) || !(level > 0.0 && level < 1.0))
+        throw std::invalid_argument("proportion_realisations_needed: needs 0 <= p <= 1, a "
+                                    "half-width > 0 and a level in (0, 1)");
+    const double z =
+        boost::math::quantile(boost::math::normal_distribution<double>(), 0.5 + 0.5 * level);
+    const auto wide = [&](double n) {
+        return z / (n + z * z) * std::sqrt(n * p * (1.0 - p) + 0.25 * z * z) > half_width;
+    };
+    std::size_t low = 0, high = 1; // wide(low), !wide(high)
+    while (wide(static_cast<double>(high)))
+        low = high, high *= 2;
+    while (high - low > 1) {
+        const std::size_t mid = low + (high - low) / 2;
+        (wide(static_cast<double>(mid)) ? low : high) = mid;
+    }
+    return std::max<std::size_t>(high, 1);
 }
 
 FisherExact fisher_exact(long long a, long long b, long long c, long long d) {
@@ -52,6 +73,16 @@ FisherExact fisher_exact(long long a, long long b, long long c, long long d) {
     }
     r.p_value = std::min(p, 1.0);
     return r;
+}
+
+double mcnemar_exact_p(long long b, long long c) {
+    if (b < 0 || c < 0 || b + c > 1'000'000)
+        throw std::invalid_argument("mcnemar_exact_p: needs counts >= 0 and at most 10^6 "
+                                    "discordant pairs");
+    if (b + c == 0)
+        return 1.0;
+    const boost::math::binomial_distribution<double> law(static_cast<double>(b + c), 0.5);
+    return std::min(1.0, 2.0 * boost::math::cdf(law, static_cast<double>(std::min(b, c))));
 }
 
 } // namespace cdem::stats

@@ -4,6 +4,8 @@
 
 #include "stats/interval.hpp"
 
+#include <cstddef>
+
 namespace cdem::stats {
 
 // Wilson's score interval for k successes in n trials at confidence `level` (Wilson 1927, JASA
@@ -14,6 +16,12 @@ namespace cdem::stats {
 // coverage at small n and extreme p̂ (Brown, Cai & DasGupta 2001, Statist. Sci. 16, 101–133).
 // Throws std::invalid_argument unless 0 ≤ k ≤ n, n > 0, 0 < level < 1.
 Interval wilson_interval(long long k, long long n, double level = 0.95);
+
+// The smallest n whose Wilson interval at the observed fraction p has a half-width at most
+// `half_width`: (z / (n + z²)) √(n p (1 − p) + z²/4) ≤ half_width, a decreasing function of n
+// (bisection over integers). What a study needs to know a proportion near p to ± half_width.
+// Throws std::invalid_argument unless 0 ≤ p ≤ 1, half_width > 0, 0 < level < 1.
+std::size_t proportion_realisations_needed(double p, double half_width, double level = 0.95);
 
 // Fisher's exact test of the 2 × 2 table [[a, b], [c, d]] (rows: the two groups; columns:
 // event, no event), two-sided (Fisher 1935; Agresti 1992, Statist. Sci. 7, 131–153):
@@ -31,5 +39,13 @@ struct FisherExact {
     double p_value = 1.0;
 };
 FisherExact fisher_exact(long long a, long long b, long long c, long long d);
+
+// McNemar's exact test of paired binary outcomes (McNemar 1947, Psychometrika 12, 153–157; the
+// exact conditional form): of the pairs whose outcomes differ, b have the event in the first
+// member only and c in the second only; under the null each discordant pair goes either way
+// with probability ½, so p = min(1, 2 P(X ≤ min(b, c))) with X ~ Binomial(b + c, ½), as
+// scipy.stats.binomtest(b, b + c, 0.5).pvalue. 1 when b + c = 0. Throws std::invalid_argument
+// for negative counts or b + c > 10⁶.
+double mcnemar_exact_p(long long b, long long c);
 
 } // namespace cdem::stats

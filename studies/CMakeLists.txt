@@ -1,10 +1,11 @@
 # The study runner (studies/README.md): study files, seeds, the folder and its records, threads
 # and MPI ranks.
 find_package(Threads REQUIRED)
-add_library(cdem_study study.cpp runner.cpp mpi_runner.cpp analysis.cpp)
+add_library(cdem_study study.cpp runner.cpp mpi_runner.cpp analysis.cpp stats_output.cpp
+  quantities.cpp)
 target_include_directories(cdem_study PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cdem_study PUBLIC cdem_config cdem_io cdem_stats Threads::Threads
-  PRIVATE tomlplusplus::tomlplusplus)
+  PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 
 # Provenance written into study.h5: the commit at configure time and the flags of this build.
 execute_process(COMMAND git rev-parse HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}

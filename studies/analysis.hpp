@@ -4,23 +4,31 @@
 // seed give the same numbers to the bit (bootstrap streams derived from the seed, the cell and
 // the quantity, core/seeds.hpp).
 //
-// What is computed (issue 7; the estimators are documented in stats/'s headers):
+// What is computed (the estimators are documented in stats/'s headers; what each column means,
+// studies/quantities.hpp):
 // - per cell (case × variant), over the realisations that ran (status failed or max_strain),
-//   every numeric column of the realisations table but bookkeeping (seeds, steps, times, sites):
-//   the summary, the BCa bootstrap interval of the mean, the percentile interval of the median,
-//   and for loads, displacements and energies the Weibull, normal and log-normal fits compared
-//   by AIC with the Weibull goodness of fit (parametric bootstrap), the running mean and its
-//   interval, and the realisations needed for a requested relative half-width;
-// - the first mechanism (matrix failure or interface debonding first) with Wilson intervals;
+//   every numeric column but bookkeeping: the summary, the BCa bootstrap interval of the mean,
+//   the percentile interval of the median, the realisations needed for a relative half-width
+//   of the mean's interval, and for the strength-like quantities the Weibull, normal and
+//   log-normal fits compared by AIC with the Weibull goodness of fit (parametric bootstrap); the
+//   running mean and its interval of the compared quantities;
+// - the proportions (the first mechanism, the main dissipation, where the crack starts) with
+//   Wilson intervals and the realisations a half-width of the proportion needs;
 // - circular statistics of the main crack's orientation (axial) and of the initiation site's
 //   polar angle on its inclusion;
-// - the damage-probability map and the load–displacement envelope;
+// - the damage-probability map and the load–displacement envelope (of the mean of the two
+//   edges' reactions: the load and the support load);
 // - for nested designs (several packings per fibre layout), the share of the variance from the
 //   layout and from the packing;
-// - comparisons of the loads between cells (Mann–Whitney, two-sample KS, Cohen's d; p-values
-//   exact for small samples, as SciPy's defaults), paired by realisation for two variants of a
-//   case run on the same packings (Wilcoxon signed-rank), and of the first mechanism (Fisher's
-//   exact test).
+// - comparisons between cells (the same variant in two cases, two variants of one case) of the
+//   compared quantities (Mann–Whitney, two-sample KS, Cohen's d; p-values exact for small
+//   samples, as SciPy's defaults), paired by realisation for two variants of a case run on the
+//   same packings (Wilcoxon signed-rank), and of the proportions (Fisher's exact test; McNemar's
+//   exact test when paired);
+// - the two-factor view of a study whose cells form a grid of cases × variants (arrangement ×
+//   interface): in each case, whether the variants switch the first mechanism, and whether the
+//   variants' paired effect on each compared quantity differs between the cases (Kruskal–Wallis
+//   on the per-realisation differences).
 #pragma once
 
 #include "io/study_reader.hpp"
@@ -47,12 +55,13 @@
 namespace cdem::study {
 
 struct AnalysisOptions {
-    double level = 0.95;               // of every confidence interval
-    std::size_t resamples = 2000;      // bootstrap resamples (intervals and goodness of fit)
-    std::uint64_t seed = 1;            // of the bootstrap streams
-    double relative_half_width = 0.05; // the precision realisations_needed aims at
-    std::size_t map_columns = 32;      // damage-map cells across the specimen's width
-    std::size_t envelope_points = 101; // displacement grid of the envelopes
+    double level = 0.95;                // of every confidence interval
+    std::size_t resamples = 2000;       // bootstrap resamples (intervals and goodness of fit)
+    std::uint64_t seed = 1;             // of the bootstrap streams
+    double relative_half_width = 0.05;  // the precision realisations_needed aims at (means)
+    double proportion_half_width = 0.1; // the same for proportions (absolute)
+    std::size_t map_columns = 32;       // damage-map cells across the specimen's width
+    std::size_t envelope_points = 101;  // displacement grid of the envelopes
 };
 
 struct QuantityStats {
@@ -63,12 +72,20 @@ struct QuantityStats {
     std::optional<stats::FitComparison> fits;
     std::optional<stats::WeibullGof> weibull_gof;
     std::size_t realisations_needed = 0;              // 0: not defined (n < 2, mean 0)
-    std::vector<stats::ConvergencePoint> convergence; // for the convergence quantities
+    std::vector<stats::ConvergencePoint> convergence; // for the compared quantities
 };
 
+struct ProportionStats {
+    std::string name;
+    std::int64_t k = 0, n = 0;           // realisations with the event, of those with a value
+    double fraction = 0.0;               // NaN when n = 0
+    stats::Interval ci;                  // Wilson
+    std::size_t realisations_needed = 0; // for ± proportion_half_width at this fraction
+};
+
+// The first mechanism's counts (first_mechanism column).
 struct OutcomeStats {
     std::int64_t n = 0, matrix_first = 0, interface_first = 0, none = 0;
-    stats::Interval matrix_ci, interface_ci; // Wilson
 };
 
 struct CellStats {
@@ -76,6 +93,7 @@ struct CellStats {
     std::size_t realisations = 0, ran = 0;
     std::map<std::string, std::int64_t> statuses;
     std::vector<QuantityStats> quantities;
+    std::vector<ProportionStats> proportions; // studies/quantities.hpp's proportion_table order
     OutcomeStats outcomes;
     stats::CircularSummary orientation; // main_crack_orientation, period 180°
     stats::CircularSummary polar_angle; // initiation_polar_angle, period 360°
@@ -97,10 +115,40 @@ struct QuantityComparison {
     std::optional<stats::Wilcoxon> wilcoxon;
 };
 
-struct OutcomeComparison {
+struct ProportionComparison {
+    std::string proportion;
     std::size_t a = 0, b = 0;
-    std::int64_t n_a = 0, n_b = 0, interface_first_a = 0, interface_first_b = 0;
+    std::int64_t k_a = 0, n_a = 0, k_b = 0, n_b = 0;
     stats::FisherExact fisher;
+    // paired cells: the realisations where exactly one of a, b has the event, and McNemar's p
+    std::optional<std::int64_t> only_a, only_b;
+    double mcnemar_p = 1.0;
+};
+
+// In one case, two variants' effect on the first mechanism.
+struct MechanismSwitch {
+    std::string case_name;
+    std::size_t a = 0, b = 0;   // cells: the case under the two variants
+    std::size_t comparison = 0; // index in StudyStats::proportion_comparisons
+    bool switches = false;      // the majority first mechanism differs, p < 1 − level
+};
+
+// Does the variants' paired effect on a quantity differ between the cases?
+struct Interaction {
+    std::string quantity;
+    std::string variant_a, variant_b;
+    std::vector<std::string> cases;
+    std::vector<std::size_t> n;            // pairs per case
+    std::vector<double> median_difference; // of a − b, per case
+    stats::KruskalWallis kruskal;          // of the differences, across the cases
+};
+
+struct TwoFactor {
+    std::vector<std::string> cases, variants; // the grid
+    std::vector<MechanismSwitch> switches;    // per case and pair of variants
+    // per pair of variants (variant_a, variant_b): the switch holds in every case
+    std::vector<std::pair<std::pair<std::string, std::string>, bool>> switches_in_every_case;
+    std::vector<Interaction> interactions; // paired designs only
 };
 
 struct StudyStats {
@@ -108,11 +156,12 @@ struct StudyStats {
     AnalysisOptions options;
     std::vector<CellStats> cells;
     std::vector<QuantityComparison> comparisons;
-    std::vector<OutcomeComparison> outcome_comparisons;
+    std::vector<ProportionComparison> proportion_comparisons;
+    std::optional<TwoFactor> two_factor;
 };
 
-// The quantities compared between cells and followed for convergence.
-const std::vector<std::string>& compared_quantities();
+// The quantities compared between cells and followed for convergence (studies/quantities.hpp).
+std::vector<std::string> compared_quantities();
 
 // `progress(done, total)` after each cell, if given.
 StudyStats analyse(const io::StudyData& data, const AnalysisOptions& options,
@@ -122,7 +171,7 @@ StudyStats analyse(const io::StudyData& data, const AnalysisOptions& options,
 std::string to_json(const StudyStats& s);
 // The terminal tables.
 std::string to_text(const StudyStats& s);
-// quantities.csv, outcomes.csv, comparisons.csv, convergence.csv into `folder`; returns their
+// quantities.csv, proportions.csv, comparisons.csv, convergence.csv into `folder`; returns their
 // paths.
 std::vector<std::filesystem::path> write_csv_tables(const StudyStats& s,
                                                     const std::filesystem::path& folder);

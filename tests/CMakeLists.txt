@@ -57,6 +57,7 @@ find_package(ZLIB REQUIRED) # test_picture reads the PNG back with zlib
 target_link_libraries(test_picture PRIVATE ZLIB::ZLIB)
 cdem_test(test_contact)
 cdem_test(test_crack)
+cdem_test(test_debonding)
 cdem_test(test_full_size full_size)
 
 # The run file as Python users open it (h5py from Debian's python3).

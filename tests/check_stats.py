@@ -4,9 +4,11 @@
 Usage: tests/check_stats.py CDEM STUDY.toml WORK_DIR PART
 PART:
   values   the statistics of a small study against SciPy/NumPy computed here from the study's
-           own table: summaries, Weibull MLE, Wilson intervals, Fisher's exact test,
-           Mann-Whitney, two-sample KS, circular means, running t-intervals, the damage map
-           (numpy.histogram2d) and the envelope (numpy.interp); the JSON shape of the issue
+           own table: summaries, Weibull MLE, the proportions' Wilson intervals, Fisher's and
+           McNemar's exact tests, Mann-Whitney, two-sample KS, Wilcoxon, circular means,
+           running t-intervals, the damage map (numpy.histogram2d), the envelope
+           (numpy.interp), the two-factor view (scipy.stats.kruskal), the intervals at another
+           --level; the derived columns against the table's own
   outputs  stats.json equals /stats's json attribute; the CSV tables parse and agree with it;
            h5dump reads /stats; the same seed gives the same bytes, another seed other
            intervals and the same means
@@ -87,7 +89,7 @@ def table(f, case, variant):
 def check_values(cdem, toml, work):
     folder = prepared(cdem, toml, work)
     out = json.loads(run([cdem, "stats", folder, "--json"]).stdout)
-    # the shape the issue gives
+    # the shape the README documents
     for key in ("cases", "comparisons"):
         if key not in out:
             fail(f"no '{key}' in the JSON")
@@ -102,12 +104,35 @@ def check_values(cdem, toml, work):
             if cell["n"] != int(ran.sum()):
                 fail(f"n = {cell['n']}, {int(ran.sum())} realisations ran")
             for name, q in cell["quantities"].items():
-                for key in ("mean", "std", "cov", "median", "ci95", "weibull"):
+                for key in ("mean", "std", "cov", "median", "ci", "weibull"):
                     if key not in q:
                         fail(f"{case}/{variant} {name}: no '{key}'")
                 if name not in t:
                     fail(f"quantity {name} is not a column of the realisations table")
-            for name in ("initiation_load", "peak_load", "first_matrix_failure_load"):
+            # the derived columns of each realisation, from the table's own columns
+            x = t["initiation_stress"][()][ran]
+            y = t["initiation_load"][()][ran] / t["nominal_area"][()][ran]
+            close("initiation stress = load / nominal area (largest deviation)",
+                  float(np.nanmax(np.abs(x - y) / np.abs(y))), 0.0, 0.0, 1e-15)
+            fe, ie = t["fracture_energy"][()][ran], t["interface_energy"][()][ran]
+            part = t["energy_partition"][()][ran]
+            close("energy partition = interface / (interface + fracture) (largest deviation)",
+                  float(np.nanmax(np.abs(part - ie / (ie + fe)))), 0.0, 0.0, 1e-15)
+            for name in ("energy_partition", "debonded_fraction_at_end",
+                         "main_crack_interface_fraction", "initiation_angle"):
+                q = cell["quantities"][name]
+                x = t[name][()][ran]
+                x = x[np.isfinite(x)]
+                close(f"{name} mean", q["mean"], float(np.mean(x)), 1e-13)
+                close(f"{name} median", q["median"], float(np.median(x)), 1e-15)
+                if q["weibull"] is not None:
+                    fail(f"{name} is not strength-like and has a Weibull fit")
+                if len(x) >= 3 and len(set(x)) > 1:
+                    lo, hi = q["ci"]
+                    if not lo <= q["mean"] <= hi:
+                        fail(f"{name}: the mean is outside its interval {q['ci']}")
+            for name in ("initiation_stress", "initiation_load", "peak_load",
+                         "first_matrix_failure_load"):
                 q = cell["quantities"][name]
                 x = t[name][()][ran]
                 x = x[np.isfinite(x)]
@@ -119,26 +144,35 @@ def check_values(cdem, toml, work):
                 close(f"{name} q95", q["q95"], float(np.quantile(x, 0.95)), 1e-15)
                 close(f"{name} skewness", q["skewness"], float(stats.skew(x, bias=False)), 1e-10)
                 # the bootstrap interval holds the mean
-                lo, hi = q["ci95"]
+                lo, hi = q["ci"]
                 if not lo <= q["mean"] <= hi:
-                    fail(f"{name}: the mean {q['mean']} is outside its interval {q['ci95']}")
+                    fail(f"{name}: the mean {q['mean']} is outside its interval {q['ci']}")
                 # Weibull MLE: SciPy's optimiser stops at a relative 1e-4 or so of the optimum
                 m, _, scale = stats.weibull_min.fit(x, floc=0)
                 close(f"{name} Weibull modulus", q["weibull"]["modulus"], m, 1e-3)
                 close(f"{name} Weibull scale", q["weibull"]["scale"], scale, 1e-4)
-                lo, hi = q["weibull"]["modulus_ci95"]
+                lo, hi = q["weibull"]["modulus_ci"]
                 if not lo < q["weibull"]["modulus"] < hi:
                     fail(f"{name}: modulus outside its interval")
-            # outcomes: Wilson (SciPy's binomtest), counts from the table
+            # outcomes: counts from the table
             first = [m for m, r in zip(texts(t["first_mechanism"]), ran) if r]
             o = cell["outcomes"]
             k = first.count("interface_onset")
             if o["interface_onset"] != k or o["matrix_failure"] != first.count("matrix_failure"):
                 fail(f"outcome counts {o}, table {first}")
-            ci = stats.binomtest(k, len(first)).proportion_ci(0.95, method="wilson")
-            close("interface first Wilson low", o["interface_first"]["ci95"][0], ci.low, 1e-12,
-                  1e-15)
-            close("interface first Wilson high", o["interface_first"]["ci95"][1], ci.high, 1e-12)
+            # every proportion: its events counted here from the glossary's definition, Wilson
+            # (SciPy's binomtest)
+            for name, g in out["glossary"]["proportions"].items():
+                events = proportion_events(t, ran, g)
+                p = cell["proportions"][name]
+                if (p["k"], p["n"]) != (sum(events), len(events)):
+                    fail(f"{name}: {p['k']}/{p['n']}, the table has {sum(events)}/{len(events)}")
+                if not events:
+                    continue
+                ci = stats.binomtest(sum(events), len(events)).proportion_ci(0.95,
+                                                                             method="wilson")
+                close(f"{name} Wilson low", p["ci"][0], ci.low, 1e-12, 1e-15)
+                close(f"{name} Wilson high", p["ci"][1], ci.high, 1e-12)
             # circular: scipy.stats.circmean on the doubled (axial) angles
             a = t["main_crack_orientation"][()][ran]
             a = a[np.isfinite(a)]
@@ -150,8 +184,8 @@ def check_values(cdem, toml, work):
             close("orientation circular std", c["circular_std"], r, 1e-9)
             # running mean and t-interval (scipy.stats.t.interval) at the last point; the t
             # quantiles of Boost and SciPy agree to ~1e-10 relative for 5 degrees of freedom
-            g = f["stats"]["cells"][case][variant]["convergence"]["initiation_load"]
-            x = t["initiation_load"][()][ran]
+            g = f["stats"]["cells"][case][variant]["convergence"]["initiation_stress"]
+            x = t["initiation_stress"][()][ran]
             x = x[np.isfinite(x)]
             lo, hi = stats.t.interval(0.95, len(x) - 1, loc=np.mean(x),
                                       scale=np.std(x, ddof=1) / math.sqrt(len(x)))
@@ -176,10 +210,12 @@ def check_values(cdem, toml, work):
             # (its last edge closed); a point exactly on an edge is improbable with real data
             close("damage map largest difference", float(np.max(np.abs(p - hits / used))), 0.0,
                   0.0, 1e-12)
-            # envelope at its grid: median of numpy.interp of the curves covering the point
+            # envelope at its grid: median of numpy.interp of the curves covering the point, the
+            # load the mean of the two edges' reactions
             e = f["stats"]["cells"][case][variant]["envelope"]
             cu = f["cells"][case][variant]["curves"]
-            d, load, coff = cu["displacement"][()], cu["load"][()], cu["offsets"][()]
+            d, coff = cu["displacement"][()], cu["offsets"][()]
+            load = 0.5 * (cu["load"][()] + cu["support_load"][()])
             grid = e["displacement"][()]
             for gi in (len(grid) // 4, len(grid) // 2):
                 vals = []
@@ -203,14 +239,6 @@ def check_values(cdem, toml, work):
             tb, rb = table(f, b["case"], b["variant"])
             q = c["quantity"]
             print(f"{q}: {a['case']}/{a['variant']} vs {b['case']}/{b['variant']}")
-            if q == "first_mechanism":
-                fa = [m for m, r in zip(texts(ta["first_mechanism"]), ra) if r]
-                fb = [m for m, r in zip(texts(tb["first_mechanism"]), rb) if r]
-                tab = [[fa.count("interface_onset"), fa.count("matrix_failure")],
-                       [fb.count("interface_onset"), fb.count("matrix_failure")]]
-                _, p = stats.fisher_exact(tab)
-                close("Fisher p", c["fisher"]["p"], p, 1e-9)
-                continue
             xa = ta[q][()][ra]
             xb = tb[q][()][rb]
             xa, xb = xa[np.isfinite(xa)], xb[np.isfinite(xb)]
@@ -233,10 +261,121 @@ def check_values(cdem, toml, work):
                 both = ra & rb
                 pa, pb = ta[q][()][both], tb[q][()][both]
                 keep = np.isfinite(pa) & np.isfinite(pb)
+                if np.all(pa[keep] == pb[keep]):
+                    continue  # SciPy refuses all-zero differences; cdem says p = 1
                 w = stats.wilcoxon(pa[keep], pb[keep])
                 close("Wilcoxon W", c["wilcoxon"]["W"], float(w.statistic), 0.0)
                 close("Wilcoxon p", c["wilcoxon"]["p"], float(w.pvalue), 1e-12)
+        # proportions: Fisher's exact test, and McNemar's (binomtest of the discordant pairs)
+        # for variants on the same packings
+        for c in out["proportion_comparisons"]:
+            a, b = c["a"], c["b"]
+            ta, ra = table(f, a["case"], a["variant"])
+            tb, rb = table(f, b["case"], b["variant"])
+            g = out["glossary"]["proportions"][c["proportion"]]
+            print(f"{c['proportion']}: {a['case']}/{a['variant']} vs {b['case']}/{b['variant']}")
+            ea, eb = proportion_events(ta, ra, g), proportion_events(tb, rb, g)
+            tab = [[sum(ea), len(ea) - sum(ea)], [sum(eb), len(eb) - sum(eb)]]
+            if min(len(ea), len(eb)) > 0:
+                _, p = stats.fisher_exact(tab)
+                close("Fisher p", c["fisher"]["p"], p, 1e-9)
+            if a["case"] == b["case"]:
+                if c["paired"] is None:
+                    fail("variants on the same packings and no paired test")
+                both = ra & rb
+                pa = row_events(ta, g)[both]
+                pb = row_events(tb, g)[both]
+                keep = (pa >= 0) & (pb >= 0)
+                only_a = int(np.sum((pa == 1) & (pb == 0) & keep))
+                only_b = int(np.sum((pa == 0) & (pb == 1) & keep))
+                if (c["paired"]["only_a"], c["paired"]["only_b"]) != (only_a, only_b):
+                    fail(f"discordant pairs {c['paired']}, the tables {only_a}, {only_b}")
+                ref = 1.0 if only_a + only_b == 0 else \
+                    stats.binomtest(only_a, only_a + only_b, 0.5).pvalue
+                close("McNemar p", c["paired"]["mcnemar_p"], float(ref), 1e-12)
+        check_two_factor(out, f)
+    check_level(cdem, folder, out)
     print("values: the statistics agree with SciPy/NumPy")
+
+
+def row_events(t, g):
+    """Per realisation: 1 with the event of proportion g, 0 without, -1 without a value."""
+    if "equals" in g:
+        return np.array([1 if v == g["equals"] else 0 for v in texts(t[g["column"]])])
+    x = t[g["column"]][()]
+    return np.where(np.isfinite(x), (x >= g["at_least"]).astype(int), -1)
+
+
+def proportion_events(t, ran, g):
+    e = row_events(t, g)[ran]
+    return [int(v) for v in e if v >= 0]
+
+
+def check_two_factor(out, f):
+    """The grid's mechanism switches and the interactions against scipy.stats.kruskal."""
+    tf = out["two_factor"]
+    cases = sorted({c["case"] for c in out["cases"]})
+    variants = sorted({c["variant"] for c in out["cases"]})
+    if len(cases) < 2 or len(variants) < 2:
+        if tf is not None:
+            fail("a two-factor view without a grid of cases and variants")
+        return
+    if tf is None:
+        fail("a grid of cases and variants and no two-factor view")
+    level = out["study"]["level"]
+    for m in tf["mechanism"]:
+        fa, fb = m["interface_first_a"], m["interface_first_b"]
+        expected = ((fa > 0.5) != (fb > 0.5)) and m["p"] < 1 - level
+        if m["switches"] != expected:
+            fail(f"{m}: switches should be {expected}")
+    for every in tf["switches_in_every_case"]:
+        holds = all(m["switches"] for m in tf["mechanism"]
+                    if (m["variant_a"], m["variant_b"]) == (every["variant_a"], every["variant_b"]))
+        if every["holds"] != holds:
+            fail(f"{every}: holds should be {holds}")
+    for it in tf["interactions"]:
+        groups = []
+        for c in it["cases"]:
+            ta, ra = table(f, c["case"], it["variant_a"])
+            tb, rb = table(f, c["case"], it["variant_b"])
+            both = ra & rb
+            d = ta[it["quantity"]][()][both] - tb[it["quantity"]][()][both]
+            d = d[np.isfinite(d)]
+            if len(d) != c["n"]:
+                fail(f"interaction {it['quantity']} {c['case']}: {c['n']} pairs, {len(d)} here")
+            if len(d):
+                groups.append(d)
+        if len(groups) < 2 or len(set(np.concatenate(groups))) < 2:
+            continue
+        ref = stats.kruskal(*groups)
+        print(f"interaction {it['quantity']}")
+        close("  Kruskal-Wallis H", it["kruskal"]["H"], float(ref.statistic), 1e-12, 1e-14)
+        close("  Kruskal-Wallis p", it["kruskal"]["p"], float(ref.pvalue), 1e-9, 1e-15)
+
+
+def check_level(cdem, folder, out95):
+    """--level 0.9: every interval at 90 %, the Weibull ones too (the log-scale half-widths of
+    the modulus interval scale with the normal quantile), and the JSON names no level."""
+    out90 = json.loads(run([cdem, "stats", folder, "--json", "--level", "0.9"]).stdout)
+    if out90["study"]["level"] != 0.9:
+        fail(f"level {out90['study']['level']}, asked 0.9")
+    if "ci95" in json.dumps(out90):
+        fail("a key names a 95 % interval at level 0.9")
+    ratio = stats.norm.ppf(0.95) / stats.norm.ppf(0.975)
+    for c90, c95 in zip(out90["cases"], out95["cases"]):
+        w90 = c90["quantities"]["initiation_stress"]["weibull"]
+        w95 = c95["quantities"]["initiation_stress"]["weibull"]
+        if w90 is None:
+            continue
+        m = w95["modulus"]
+        close("Weibull modulus interval at 90 % / at 95 % (log scale)",
+              math.log(w90["modulus_ci"][1] / m) / math.log(w95["modulus_ci"][1] / m), ratio,
+              1e-9)
+        p90 = c90["proportions"]["interface_first"]
+        if p90["n"]:
+            ci = stats.binomtest(p90["k"], p90["n"]).proportion_ci(0.9, method="wilson")
+            close("interface first Wilson high at 90 %", p90["ci"][1], ci.high, 1e-12)
+    run([cdem, "stats", folder])  # back to the default level for the other parts
 
 
 def check_outputs(cdem, toml, work):
@@ -263,7 +402,8 @@ def check_outputs(cdem, toml, work):
         q = by[(r["case"], r["variant"])]["quantities"][r["quantity"]]
         if q["mean"] is not None and float(r["mean"]) != q["mean"]:
             fail(f"quantities.csv mean {r['mean']} != JSON {q['mean']} ({r['quantity']})")
-    for name in ("quantities.csv", "outcomes.csv", "comparisons.csv", "convergence.csv"):
+    for name in ("quantities.csv", "proportions.csv", "comparisons.csv",
+                 "proportion_comparisons.csv", "convergence.csv"):
         with open(os.path.join(folder, "stats", name)) as fh:
             table_rows = list(csv.reader(fh))
         if len(table_rows) < 2:
@@ -282,7 +422,7 @@ def check_outputs(cdem, toml, work):
     c0, c1 = data["cases"][0]["quantities"], other["cases"][0]["quantities"]
     if c0["peak_load"]["mean"] != c1["peak_load"]["mean"]:
         fail("another bootstrap seed changed a mean")
-    if c0["peak_load"]["ci95"] == c1["peak_load"]["ci95"]:
+    if c0["peak_load"]["ci"] == c1["peak_load"]["ci"]:
         fail("another bootstrap seed gave the same interval")
     run([cdem, "stats", folder])  # back to the default seed for the other parts
     print("outputs: JSON, HDF5 and CSV agree; the seed decides the bootstrap")

@@ -42,9 +42,11 @@ io::StudyCellData cell(const std::string& case_name, const std::string& variant,
     c.variant = variant;
     c.realisations = rows;
     c.box_width = c.box_height = 1e-3;
-    c.column_order = {"realisation",     "packing_seed",          "fibre_seed",
-                      "status",          "first_mechanism",       "peak_load",
-                      "initiation_load", "main_crack_orientation"};
+    c.column_order = {"realisation",     "packing_seed",
+                      "fibre_seed",      "status",
+                      "first_mechanism", "peak_load",
+                      "initiation_load", "initiation_stress",
+                      "peak_stress",     "main_crack_orientation"};
     boost::random::mt19937_64 rng(seed);
     boost::random::normal_distribution<double> noise(0.0, 0.1 * load);
     c.curves.offsets = {0};
@@ -59,6 +61,8 @@ io::StudyCellData cell(const std::string& case_name, const std::string& variant,
         const double peak = load + noise(rng);
         c.numbers["peak_load"].push_back(peak);
         c.numbers["initiation_load"].push_back(0.8 * peak);
+        c.numbers["initiation_stress"].push_back(0.8 * peak / 1e-3);
+        c.numbers["peak_stress"].push_back(peak / 1e-3);
         c.numbers["main_crack_orientation"].push_back(85.0 + static_cast<double>(r % 3));
         for (const double d : {0.0, 1e-6, 2e-6}) {
             c.curves.columns["displacement"].push_back(d);
@@ -116,21 +120,43 @@ TEST(StudyAnalysis, CountsOnlyTheRealisationsThatRan) {
     EXPECT_FALSE(quantity(c, "main_crack_orientation").fits.has_value());
     EXPECT_EQ(c.orientation.n, 4u);
     EXPECT_EQ(c.arrays.map_realisations, 4);
-    EXPECT_EQ(quantity(c, "peak_load").convergence.size(), 3u); // n = 2, 3, 4
+    EXPECT_EQ(quantity(c, "peak_stress").convergence.size(), 3u); // compared: n = 2, 3, 4
+    EXPECT_TRUE(quantity(c, "peak_load").convergence.empty());    // not compared
 }
 
-TEST(StudyAnalysis, OutcomesWithWilsonIntervals) {
+const study::ProportionStats& proportion(const study::CellStats& c, const std::string& name) {
+    for (const auto& p : c.proportions)
+        if (p.name == name)
+            return p;
+    throw std::runtime_error("no proportion " + name);
+}
+
+// The proportions: a text column equal to a value, or a numeric one at least a threshold (NaN
+// left out of the count), each with its Wilson interval at the level asked for.
+TEST(StudyAnalysis, ProportionsWithWilsonIntervals) {
     io::StudyData d;
     d.cells.push_back(cell("dense_array", "default", 9, 1e5, 2, {"failed"},
                            {"matrix_failure", "interface_onset", "none"}));
-    const study::CellStats c = analyse(d, fast()).cells[0];
+    d.cells[0].column_order.push_back("initiation_angle");
+    d.cells[0].numbers["initiation_angle"] = {10, 50, 80, 45, not_a_number, 30, 44.9, 90, 0};
+    AnalysisOptions o = fast();
+    o.level = 0.9;
+    const study::CellStats c = analyse(d, o).cells[0];
     EXPECT_EQ(c.outcomes.n, 9);
     EXPECT_EQ(c.outcomes.matrix_first, 3);
     EXPECT_EQ(c.outcomes.interface_first, 3);
     EXPECT_EQ(c.outcomes.none, 3);
-    const stats::Interval w = stats::wilson_interval(3, 9, 0.95);
-    EXPECT_EQ(c.outcomes.interface_ci.low, w.low);
-    EXPECT_EQ(c.outcomes.interface_ci.high, w.high);
+    const study::ProportionStats& first = proportion(c, "interface_first");
+    EXPECT_EQ(first.k, 3);
+    EXPECT_EQ(first.n, 9);
+    const stats::Interval w = stats::wilson_interval(3, 9, 0.9);
+    EXPECT_EQ(first.ci.low, w.low);
+    EXPECT_EQ(first.ci.high, w.high);
+    EXPECT_EQ(first.realisations_needed,
+              stats::proportion_realisations_needed(1.0 / 3.0, 0.1, 0.9));
+    const study::ProportionStats& equator = proportion(c, "initiation_near_equator");
+    EXPECT_EQ(equator.k, 4); // 50, 80, 45, 90
+    EXPECT_EQ(equator.n, 8); // the NaN left out
 }
 
 // Cells are compared when they differ in the case only (arrangements) or in the variant only.
@@ -142,17 +168,52 @@ TEST(StudyAnalysis, ComparesArrangementsAndVariantsNotBoth) {
     d.cells.push_back(cell("dilute_array", "weak", 6, 1.1e5, 6));
     const study::StudyStats s = analyse(d, fast());
     std::set<std::pair<std::size_t, std::size_t>> pairs;
-    for (const auto& c : s.outcome_comparisons)
+    for (const auto& c : s.proportion_comparisons)
         pairs.emplace(c.a, c.b);
     const std::set<std::pair<std::size_t, std::size_t>> expected{{0, 1}, {0, 2}, {1, 3}, {2, 3}};
     EXPECT_EQ(pairs, expected);
-    // a comparison of every compared quantity the cells have (peak and initiation here)
-    EXPECT_EQ(s.comparisons.size(), 2 * expected.size());
+    // a comparison of every compared quantity the cells have (initiation load and stress, peak
+    // stress here; not the peak load)
+    EXPECT_EQ(s.comparisons.size(), 3 * expected.size());
     for (const auto& c : s.comparisons) {
         ASSERT_TRUE(c.mann_whitney.has_value());
         EXPECT_EQ(c.n_a, 6u);
         EXPECT_TRUE(std::isfinite(c.cohen_d));
     }
+}
+
+// The two-factor view of a grid of cases × variants on the same packings: a variant that turns
+// every realisation's first mechanism switches it (McNemar's exact p = 2/2⁶ < 0.05 with six
+// discordant pairs); in a case where it does not, "in every case" fails. No grid, no view.
+TEST(StudyAnalysis, TwoFactorViewSaysWhetherTheVariantSwitchesTheMechanism) {
+    io::StudyData d;
+    d.cells.push_back(cell("dense_array", "strong", 6, 1.0e5, 3, {"failed"}, {"matrix_failure"}));
+    d.cells.push_back(cell("dense_array", "weak", 6, 0.9e5, 4, {"failed"}, {"interface_onset"}));
+    d.cells.push_back(cell("dilute_array", "strong", 6, 1.2e5, 5, {"failed"}, {"matrix_failure"}));
+    d.cells.push_back(cell("dilute_array", "weak", 6, 1.1e5, 6, {"failed"}, {"interface_onset"}));
+    study::StudyStats s = analyse(d, fast());
+    ASSERT_TRUE(s.two_factor.has_value());
+    ASSERT_EQ(s.two_factor->switches.size(), 2u);
+    for (const auto& m : s.two_factor->switches) {
+        EXPECT_TRUE(m.switches) << m.case_name;
+        const auto& q = s.proportion_comparisons[m.comparison];
+        EXPECT_EQ(q.proportion, "interface_first");
+        EXPECT_EQ(q.mcnemar_p, 2.0 / 64.0);
+    }
+    ASSERT_EQ(s.two_factor->switches_in_every_case.size(), 1u);
+    EXPECT_TRUE(s.two_factor->switches_in_every_case[0].second);
+    // the interaction of every compared quantity: Kruskal–Wallis over the two cases' differences
+    ASSERT_FALSE(s.two_factor->interactions.empty());
+    EXPECT_EQ(s.two_factor->interactions[0].kruskal.groups, 2u);
+    EXPECT_EQ(s.two_factor->interactions[0].n, (std::vector<std::size_t>{6, 6}));
+
+    d.cells[3].texts["first_mechanism"].assign(6, "matrix_failure");
+    s = analyse(d, fast());
+    EXPECT_FALSE(s.two_factor->switches[1].switches);
+    EXPECT_FALSE(s.two_factor->switches_in_every_case[0].second);
+
+    d.cells.pop_back(); // not a grid any more
+    EXPECT_FALSE(analyse(d, fast()).two_factor.has_value());
 }
 
 // The variance decomposition appears when fibre layouts carry several packings, and then equals
@@ -167,11 +228,11 @@ TEST(StudyAnalysis, NestedDesignGetsItsVarianceShares) {
         group.push_back(static_cast<std::int64_t>(r / 3));
     }
     const study::CellStats c = analyse(d, fast()).cells[0];
-    ASSERT_TRUE(c.variance.contains("peak_load"));
-    const auto reference = stats::nested_variance(d.cells[0].numbers["peak_load"], group);
-    EXPECT_EQ(c.variance.at("peak_load").groups, 4u);
-    EXPECT_EQ(c.variance.at("peak_load").share_between, reference.share_between);
-    EXPECT_EQ(c.variance.at("peak_load").within, reference.within);
+    ASSERT_TRUE(c.variance.contains("peak_stress"));
+    const auto reference = stats::nested_variance(d.cells[0].numbers["peak_stress"], group);
+    EXPECT_EQ(c.variance.at("peak_stress").groups, 4u);
+    EXPECT_EQ(c.variance.at("peak_stress").share_between, reference.share_between);
+    EXPECT_EQ(c.variance.at("peak_stress").within, reference.within);
 }
 
 // The same data and seed give the same JSON; a cell's numbers do not depend on the other cells

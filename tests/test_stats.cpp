@@ -356,9 +356,15 @@ TEST(Fits, NormalAndLognormalMatchScipyAndAicPicksTheSame) {
         expect_close(n + " lognormal mu", lf.mu, c.mu, 1e-12);
         expect_close(n + " lognormal sigma", lf.sigma, c.s, 1e-12);
         expect_close(n + " lognormal log L", lf.log_likelihood, c.ll_ln, 1e-12);
-        const FitComparison cmp = compare_fits(c.x);
+        const FitComparison cmp = compare_fits(c.x, 0.95);
         EXPECT_EQ(family_name(cmp.best), c.best) << n;
         EXPECT_EQ(cmp.aic_normal, aic(nf.log_likelihood, 2));
+        // the Weibull intervals follow the level asked for
+        const FitComparison at90 = compare_fits(c.x, 0.90);
+        const WeibullFit w90 = weibull_fit(c.x, 0.90);
+        EXPECT_EQ(at90.weibull.modulus_ci.low, w90.modulus_ci.low) << n;
+        EXPECT_EQ(at90.weibull.scale_ci.high, w90.scale_ci.high) << n;
+        EXPECT_GT(at90.weibull.modulus_ci.low, cmp.weibull.modulus_ci.low) << n;
     }
     EXPECT_EQ(aic(-10.0, 2), 24.0);
 }
@@ -671,6 +677,47 @@ TEST(Proportions, FisherExactMatchesScipy) {
     EXPECT_TRUE(std::isnan(empty.odds_ratio));
     EXPECT_EQ(empty.p_value, 1.0);
     EXPECT_EQ(fisher_exact(3, 0, 0, 4).odds_ratio, fx::inf);
+}
+
+// The realisations a proportion needs: against the brute-force count of the script (the first n
+// whose Wilson half-width is within the target, checked there against scipy's binomtest).
+TEST(Proportions, RealisationsNeededMatchesBruteForce) {
+    for (const auto& c : fx::proportion_needed_cases) {
+        EXPECT_EQ(proportion_realisations_needed(c.p, c.half_width, c.level),
+                  static_cast<std::size_t>(c.n))
+            << "p " << c.p << " half-width " << c.half_width << " level " << c.level;
+    }
+    EXPECT_EQ(proportion_realisations_needed(0.5, 0.6), 1u);
+    EXPECT_THROW(proportion_realisations_needed(1.5, 0.1), std::invalid_argument);
+    EXPECT_THROW(proportion_realisations_needed(0.5, 0.0), std::invalid_argument);
+}
+
+// scipy.stats.binomtest(b, b + c, 0.5): the exact McNemar test to 1e-12 relative.
+TEST(Proportions, McnemarMatchesScipy) {
+    for (const auto& c : fx::mcnemar_cases)
+        expect_close("mcnemar " + std::to_string(c.b) + "/" + std::to_string(c.c),
+                     mcnemar_exact_p(c.b, c.c), c.p, 1e-12);
+    EXPECT_THROW(mcnemar_exact_p(-1, 2), std::invalid_argument);
+}
+
+// scipy.stats.kruskal: H to 1e-12 relative (rank sums in another order), p from Boost's χ²
+// against SciPy's; NaN values dropped, a group left empty dropped, a single group undefined.
+TEST(Compare, KruskalWallisMatchesScipy) {
+    const auto vec = [](const auto& a) { return std::vector<double>(a.begin(), a.end()); };
+    const KruskalWallis k =
+        kruskal_wallis({vec(fx::weibull_a), vec(fx::weibull_b), vec(fx::bimodal)});
+    EXPECT_EQ(k.groups, 3u);
+    expect_close("kruskal H", k.h, fx::kruskal_continuous_h, 1e-12);
+    expect_close("kruskal p", k.p_value, fx::kruskal_continuous_p, 1e-10);
+    std::vector<double> first_ten(fx::tied_a.begin(), fx::tied_a.begin() + 10);
+    first_ten.push_back(fx::nan);
+    const KruskalWallis t =
+        kruskal_wallis({vec(fx::tied_a), vec(fx::tied_b), first_ten, {fx::nan}});
+    EXPECT_EQ(t.groups, 3u);
+    expect_close("kruskal H, ties", t.h, fx::kruskal_tied_h, 1e-12);
+    expect_close("kruskal p, ties", t.p_value, fx::kruskal_tied_p, 1e-10);
+    EXPECT_TRUE(std::isnan(kruskal_wallis({vec(fx::weibull_a)}).h));
+    EXPECT_TRUE(std::isnan(kruskal_wallis({{1.0, 1.0}, {1.0}}).p_value));
 }
 
 // --- Circular statistics ----------------------------------------------------------------------

@@ -688,6 +688,42 @@ out["wx_cases"] = wx_cases
 out["versions"] = {"scipy": scipy.__version__, "numpy": np.__version__}
 
 
+# --- k samples and proportion sample sizes (no draws: the samples above keep their values) ----
+
+# scipy.stats.kruskal: three continuous samples, and tied integer samples (the tie correction)
+kw = stats.kruskal(weibull_a, weibull_b, bimodal)
+out["kruskal_continuous_h"] = float(kw.statistic)
+out["kruskal_continuous_p"] = float(kw.pvalue)
+kw = stats.kruskal(tied_a, tied_b, tied_a[:10])
+out["kruskal_tied_h"] = float(kw.statistic)
+out["kruskal_tied_p"] = float(kw.pvalue)
+
+
+def wilson_half_width(p, n, level):
+    # the half-width of scipy's Wilson interval at k = p n, from binomtest where p n is whole,
+    # else from the same closed form (SciPy's _binom_wilson_conf_int)
+    z = stats.norm.ppf(0.5 + 0.5 * level)
+    return z / (n + z * z) * math.sqrt(n * p * (1 - p) + z * z / 4)
+
+
+proportion_needed = []
+for p, h, level in [(0.5, 0.1, 0.95), (0.2, 0.1, 0.95), (0.05, 0.05, 0.95), (0.0, 0.1, 0.95),
+                    (1.0, 0.1, 0.9), (0.5, 0.05, 0.9), (0.3, 0.02, 0.99)]:
+    n = 1
+    while wilson_half_width(p, n, level) > h:
+        n += 1
+    if p in (0.0, 0.5, 1.0) and n % 2 == 0:
+        ci = stats.binomtest(int(p * n), n).proportion_ci(level, method="wilson")
+        assert abs(0.5 * (ci.high - ci.low) - wilson_half_width(p, n, level)) < 1e-12
+    proportion_needed.append({"p": p, "half_width": h, "level": level, "n": n})
+out["proportion_needed_cases"] = proportion_needed
+
+mcnemar = []
+for b, c in [(0, 0), (3, 0), (0, 5), (2, 7), (7, 2), (10, 10), (1, 12), (25, 40)]:
+    p = 1.0 if b + c == 0 else float(stats.binomtest(b, b + c, 0.5).pvalue)
+    mcnemar.append({"b": b, "c": c, "p": p})
+out["mcnemar_cases"] = mcnemar
+
 # --- Writers ----------------------------------------------------------------------------------
 def cxx_double(v):
     v = float(v)
@@ -743,6 +779,10 @@ STRUCTS = {
                                     ("low", "double"), ("high", "double")]),
     "fisher_cases": ("FisherCase", [("a", "int"), ("b", "int"), ("c", "int"), ("d", "int"),
                                     ("odds_ratio", "double"), ("p", "double")]),
+    "mcnemar_cases": ("McnemarCase", [("b", "int"), ("c", "int"), ("p", "double")]),
+    "proportion_needed_cases": ("ProportionNeededCase", [("p", "double"),
+                                                         ("half_width", "double"),
+                                                         ("level", "double"), ("n", "int")]),
     "needed_cases": ("NeededCase", [("mean", "double"), ("std", "double"), ("rel", "double"),
                                     ("level", "double"), ("n", "int")]),
     "ks_exact_cases": ("KsExactCase", [("x_off", "int"), ("n1", "int"), ("y_off", "int"),

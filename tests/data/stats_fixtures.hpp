@@ -43,6 +43,19 @@ struct FisherCase {
     double p;
 };
 
+struct McnemarCase {
+    int b;
+    int c;
+    double p;
+};
+
+struct ProportionNeededCase {
+    double p;
+    double half_width;
+    double level;
+    int n;
+};
+
 struct NeededCase {
     double mean;
     double std;
@@ -748,6 +761,29 @@ inline constexpr std::array<WilcoxonCase, 9> wx_cases{{
     {334, 350, 16, 13, 6.0, 0.0057715890441035304, nan, 0.0057715890441035304, 0, 0.8681318681318682, 0.8085},
     {366, 380, 14, 14, 51.5, 0.9495079007446703, nan, 0.9515380859375, 0, -0.01904761904761905, -1.0},
     {394, 406, 12, 10, 4.0, 0.013671875, 0.013671875, 0.013671875, 1, 0.8545454545454545, 0.8301379999999998},
+}};
+inline constexpr double kruskal_continuous_h = 2.886539838157489;
+inline constexpr double kruskal_continuous_p = 0.236154289363948;
+inline constexpr double kruskal_tied_h = 4.636555097456805;
+inline constexpr double kruskal_tied_p = 0.0984430029315094;
+inline constexpr std::array<ProportionNeededCase, 7> proportion_needed_cases{{
+    {0.5, 0.1, 0.95, 93},
+    {0.2, 0.1, 0.95, 60},
+    {0.05, 0.05, 0.95, 83},
+    {0.0, 0.1, 0.95, 16},
+    {1.0, 0.1, 0.9, 11},
+    {0.5, 0.05, 0.9, 268},
+    {0.3, 0.02, 0.99, 3478},
+}};
+inline constexpr std::array<McnemarCase, 8> mcnemar_cases{{
+    {0, 0, 1.0},
+    {3, 0, 0.25},
+    {0, 5, 0.0625},
+    {2, 7, 0.1796875},
+    {7, 2, 0.1796875},
+    {10, 10, 1.0},
+    {1, 12, 0.00341796875},
+    {25, 40, 0.08168153394154003},
 }};
 
 } // namespace cdem::test::fixtures
