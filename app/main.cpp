@@ -579,12 +579,22 @@ std::pair<int, int> parse_shard(const std::string& text) {
                    "array's task id over its size)");
 }
 
-std::string study_note(const cdem::study::Progress& p, double elapsed) {
-    char note[96];
+// After the counts: failures and rate, and for a precision study the round (the highest a cell
+// is in) of the most a cell can have, and the cap per cell.
+std::string study_note(const cdem::study::Progress& p, double elapsed,
+                       const cdem::study::StudyDefinition& d) {
+    char note[160];
     const double rate = elapsed > 0.0 ? 60.0 * static_cast<double>(p.done) / elapsed : 0.0;
     std::snprintf(note, sizeof note, "| %lld failed | %.2f/min |", static_cast<long long>(p.failed),
                   rate);
-    return note;
+    std::string out = note;
+    if (d.precision) {
+        std::snprintf(note, sizeof note, " round %lld of at most %lld, cap %lld per cell |",
+                      static_cast<long long>(p.round), static_cast<long long>(p.rounds),
+                      static_cast<long long>(d.precision->max_realisations));
+        out += note;
+    }
+    return out;
 }
 
 // What a merge left out, on stderr: a line per damaged record (its file and what is wrong) and a
@@ -622,6 +632,11 @@ int study_command(const std::string& file, const std::string& dir, int threads, 
         throw BadInput(e.what());
     }
     study.check_state = check_state;
+    try {
+        st::check_options(study, options);
+    } catch (const st::StudyError& e) {
+        throw BadInput(e.what());
+    }
     {
         const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
         const int at_once = static_cast<int>(std::min<std::int64_t>(
@@ -639,7 +654,7 @@ int study_command(const std::string& file, const std::string& dir, int threads, 
     const auto progress = [&](const st::Progress& p) {
         const double elapsed =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        bar.update(p.done, p.total, study_note(p, elapsed));
+        bar.update(p.done, p.total, study_note(p, elapsed, study.definition));
     };
     st::StudyOutcome out;
     int rank = 0;
@@ -689,11 +704,8 @@ int study_command(const std::string& file, const std::string& dir, int threads, 
 int collect_command(const std::string& dir) {
     try {
         const cdem::study::CollectOutcome out = cdem::study::collect(dir);
-        const auto study = cdem::study::read_folder(dir);
-        const std::int64_t total =
-            static_cast<std::int64_t>(study.cells.size()) * study.definition.realisations;
         std::printf("collected %lld of %lld realisations: %s\n", static_cast<long long>(out.merged),
-                    static_cast<long long>(total),
+                    static_cast<long long>(out.realisations),
                     (std::filesystem::path(dir) / "study.h5").c_str());
         std::fflush(stdout);
         return report_merge("collect", dir, out.damaged, out.replaced);
@@ -814,16 +826,15 @@ cdem::RunSettings study_realisation_settings(const std::string& dir, std::int64_
                        " match --case '" + case_name + "' --variant '" + variant +
                        "'; the study's cells (case/variant):" + cells);
     }
-    if (realisation < 0 || realisation >= study.definition.realisations)
-        throw BadInput("--realisation " + std::to_string(realisation) + ": the study has " +
-                       std::to_string(study.definition.realisations) +
-                       " realisations per cell, 0 to " +
-                       std::to_string(study.definition.realisations - 1));
     const st::Cell& cell = *matches.front();
+    const std::int64_t most = st::most_realisations(study.definition, cell);
+    if (realisation < 0 || realisation >= most)
+        throw BadInput("--realisation " + std::to_string(realisation) + ": cell " + cell.case_name +
+                       "/" + cell.variant + " has at most " + std::to_string(most) +
+                       " realisations, 0 to " + std::to_string(most - 1));
     try {
-        return st::realisation_settings(
-            cell,
-            st::realisation_seeds(study.definition, cell.case_name, cell.variant, realisation));
+        return st::realisation_settings(cell,
+                                        st::realisation_seeds(study.definition, cell, realisation));
     } catch (const cdem::config::ConfigError& e) {
         throw BadInput(e.what());
     }
@@ -889,14 +900,15 @@ int main(int argc, char** argv) {
                       std::string(CDEM_CHECK_STATE_DEFAULT ? " (on in this build)" : ""));
 
     auto* study = app.add_subcommand(
-        "study", "Run a study: every realisation of its cases x variants to failure, on threads "
-                 "or MPI ranks (mpirun -n P cdem study ...), each recorded crash-safe in "
-                 "STUDY_DIR/records/, merged into STUDY_DIR/study.h5. Re-running the same "
-                 "command (or --resume) runs only what is missing");
+        "study", "Run a study: every realisation of its cases x variants (written out or swept) "
+                 "to failure, on threads or MPI ranks (mpirun -n P cdem study ...), each recorded "
+                 "crash-safe in STUDY_DIR/records/, merged into STUDY_DIR/study.h5; with "
+                 "[study.precision], in rounds until each cell's targets or cap. Re-running the "
+                 "same command (or --resume) runs only what is missing");
     std::string study_file, study_dir, study_shard;
     int study_threads = 0;
     bool study_force = false, study_resume = false, study_json = false, study_quiet = false;
-    study->add_option("study", study_file, "study TOML ([study], [[case]], [[variant]])")
+    study->add_option("study", study_file, "study TOML ([study], [[case]], [[variant]], [[sweep]])")
         ->required()
         ->check(CLI::ExistingFile);
     study->add_option("-o,--output", study_dir, "study folder")->required();
@@ -908,7 +920,7 @@ int main(int argc, char** argv) {
                     "run only what is missing (what re-running the command does anyway)");
     study->add_option("--shard", study_shard,
                       "k/n: run only realisations whose index % n == k (job arrays without "
-                      "MPI); then `cdem collect STUDY_DIR`");
+                      "MPI); then `cdem collect STUDY_DIR`; not with [study.precision]");
     study->add_flag("--force", study_force,
                     "replace another study (other definition hash) held by the folder");
     study->add_flag("--json", study_json, "print the outcome as JSON");

@@ -143,13 +143,39 @@ void attribute(hid_t object, const std::string& name, double value) {
 void attribute(hid_t object, const std::string& name, std::int64_t value) {
     write_scalar_attribute(object, name, value, H5T_NATIVE_INT64);
 }
-void attribute(hid_t object, const std::string& name, const std::vector<std::int32_t>& values) {
+namespace {
+template <class T>
+void write_array_attribute(hid_t object, const std::string& name, const std::vector<T>& values,
+                           hid_t type) {
     const hsize_t n = values.size();
     Handle space(H5Screate_simple(1, &n, nullptr), H5Sclose, "create a dataspace");
-    Handle a(
-        H5Acreate2(object, name.c_str(), H5T_NATIVE_INT32, space.id(), H5P_DEFAULT, H5P_DEFAULT),
-        H5Aclose, "create attribute " + name);
-    checked_status(H5Awrite(a.id(), H5T_NATIVE_INT32, values.data()), "write attribute " + name);
+    Handle a(H5Acreate2(object, name.c_str(), type, space.id(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose,
+             "create attribute " + name);
+    checked_status(H5Awrite(a.id(), type, values.data()), "write attribute " + name);
+}
+
+template <class T>
+std::vector<T> read_array_attribute(hid_t object, const std::string& name, hid_t type) {
+    Handle a(H5Aopen(object, name.c_str(), H5P_DEFAULT), H5Aclose, "open attribute " + name);
+    Handle space(H5Aget_space(a.id()), H5Sclose, "read the dataspace of attribute " + name);
+    const hssize_t n = H5Sget_simple_extent_npoints(space.id());
+    if (n < 0)
+        throw H5Error("HDF5: cannot read the extent of attribute " + name);
+    std::vector<T> values(static_cast<std::size_t>(n));
+    if (n > 0)
+        checked_status(H5Aread(a.id(), type, values.data()), "read attribute " + name);
+    return values;
+}
+} // namespace
+
+void attribute(hid_t object, const std::string& name, const std::vector<std::int32_t>& values) {
+    write_array_attribute(object, name, values, H5T_NATIVE_INT32);
+}
+void attribute(hid_t object, const std::string& name, const std::vector<std::int64_t>& values) {
+    write_array_attribute(object, name, values, H5T_NATIVE_INT64);
+}
+void attribute(hid_t object, const std::string& name, const std::vector<double>& values) {
+    write_array_attribute(object, name, values, H5T_NATIVE_DOUBLE);
 }
 void attribute(hid_t object, const std::string& name, const std::vector<std::string>& values) {
     const Handle type = variable_string_type();
@@ -345,6 +371,14 @@ std::int64_t read_int_attribute(hid_t object, const std::string& name) {
     std::int64_t v = 0;
     checked_status(H5Aread(a.id(), H5T_NATIVE_INT64, &v), "read attribute " + name);
     return v;
+}
+
+std::vector<double> read_double_array_attribute(hid_t object, const std::string& name) {
+    return read_array_attribute<double>(object, name, H5T_NATIVE_DOUBLE);
+}
+
+std::vector<std::int64_t> read_int_array_attribute(hid_t object, const std::string& name) {
+    return read_array_attribute<std::int64_t>(object, name, H5T_NATIVE_INT64);
 }
 
 } // namespace cdem::h5

@@ -52,6 +52,8 @@ void attribute(hid_t object, const std::string& name, const std::string& value);
 void attribute(hid_t object, const std::string& name, double value);
 void attribute(hid_t object, const std::string& name, std::int64_t value);
 void attribute(hid_t object, const std::string& name, const std::vector<std::int32_t>& values);
+void attribute(hid_t object, const std::string& name, const std::vector<std::int64_t>& values);
+void attribute(hid_t object, const std::string& name, const std::vector<double>& values);
 void attribute(hid_t object, const std::string& name, const std::vector<std::string>& values);
 
 // Variable-length UTF-8 strings, one dimension (no checksum filter: HDF5 would checksum only
@@ -79,5 +81,8 @@ std::string read_string_attribute(hid_t object, const std::string& name);
 std::vector<std::string> read_string_array_attribute(hid_t object, const std::string& name);
 double read_double_attribute(hid_t object, const std::string& name);
 std::int64_t read_int_attribute(hid_t object, const std::string& name);
+// One-dimensional numeric attributes (integers converted by HDF5 where the type differs).
+std::vector<double> read_double_array_attribute(hid_t object, const std::string& name);
+std::vector<std::int64_t> read_int_array_attribute(hid_t object, const std::string& name);
 
 } // namespace cdem::h5

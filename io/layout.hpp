@@ -164,6 +164,25 @@ inline constexpr const char* study_cells = "/cells";
 // realisation ran)
 inline constexpr const char* study_box_width = "box_width";
 inline constexpr const char* study_box_height = "box_height";
+// attributes of a cell: its realisation count (the table's rows: a precision study's cells
+// differ in it) and, for a cross-check's companion cell, its parent's variant (whose seeds it ran)
+// and the cross-check's name
+inline constexpr const char* study_cell_realisations = "realisations";
+inline constexpr const char* study_cross_check_of = "cross_check_of";
+inline constexpr const char* study_cross_check_name = "cross_check_name";
+// attributes of a cell a precision target sized (studies/precision.hpp): why it stopped
+// ("targets_reached", "max_realisations", "none_ran"; "running" while its rounds go on), the
+// rounds it ran, and per quantity of the target [quantity]: its name, the values used, the mean
+// or proportion, the interval's half-width, the half-width aimed at, and whether it got there
+// (1) or not (0)
+inline constexpr const char* study_precision_stopped = "precision_stopped";
+inline constexpr const char* study_precision_rounds = "precision_rounds";
+inline constexpr const char* study_precision_quantities = "precision_quantities";
+inline constexpr const char* study_precision_n = "precision_n";
+inline constexpr const char* study_precision_estimate = "precision_estimate";
+inline constexpr const char* study_precision_half_width = "precision_half_width";
+inline constexpr const char* study_precision_target = "precision_target";
+inline constexpr const char* study_precision_reached = "precision_reached";
 // the table: one dataset per column, a row per realisation (realisation, packing_seed,
 // fibre_seed, status, message, record, run_time, host, then every /summary attribute of the
 // records, by name; NaN, −1 or "" where a realisation has none);

@@ -309,6 +309,34 @@ void read_every_dataset(hid_t group, const std::string& path) {
     }
 }
 
+// A record's /summary attributes in name order, but status and message (the stamp's, which
+// covers every realisation); none when it has no /summary (a realisation that did not run).
+std::vector<std::pair<std::string, SummaryValue>> read_summary(hid_t f) {
+    std::vector<std::pair<std::string, SummaryValue>> out;
+    if (!h5::exists(f, layout::summary))
+        return out;
+    const std::string where = std::string("group ") + layout::summary;
+    const Handle summary = reading(where, [&] { return h5::open_group(f, layout::summary); });
+    for (const std::string& name :
+         reading(where, [&] { return h5::attribute_names(summary.id()); })) {
+        if (name == "status" || name == "message")
+            continue;
+        const std::string what = "attribute " + std::string(layout::summary) + " " + name;
+        SummaryValue v;
+        const H5T_class_t kind =
+            reading(what, [&] { return h5::attribute_class(summary.id(), name); });
+        v.kind = kind == H5T_STRING || kind == H5T_INTEGER ? kind : H5T_FLOAT;
+        if (v.kind == H5T_STRING)
+            v.text = reading(what, [&] { return h5::read_string_attribute(summary.id(), name); });
+        else if (v.kind == H5T_INTEGER)
+            v.integer = reading(what, [&] { return h5::read_int_attribute(summary.id(), name); });
+        else
+            v.real = reading(what, [&] { return h5::read_double_attribute(summary.id(), name); });
+        out.emplace_back(name, std::move(v));
+    }
+    return out;
+}
+
 // "truncated file: eof = 1000, sblock->base_addr = 0, stored_eof = 4000" (HDF5's message on
 // opening a file shorter than its superblock says) as "truncated: 1000 of 4000 bytes".
 std::string open_failure(const std::string& message) {
@@ -390,31 +418,7 @@ RecordCheck inspect_record(const std::filesystem::path& path, const std::string&
             return {true, ""};
         RecordContent& c = *content;
         c.stamp = s;
-        if (h5::exists(f, layout::summary)) {
-            const std::string where = std::string("group ") + layout::summary;
-            const Handle summary =
-                reading(where, [&] { return h5::open_group(f, layout::summary); });
-            for (const std::string& name :
-                 reading(where, [&] { return h5::attribute_names(summary.id()); })) {
-                if (name == "status" || name == "message")
-                    continue; // the stamp's, which covers every realisation
-                const std::string what = "attribute " + std::string(layout::summary) + " " + name;
-                SummaryValue v;
-                const H5T_class_t kind =
-                    reading(what, [&] { return h5::attribute_class(summary.id(), name); });
-                v.kind = kind == H5T_STRING || kind == H5T_INTEGER ? kind : H5T_FLOAT;
-                if (v.kind == H5T_STRING)
-                    v.text = reading(what,
-                                     [&] { return h5::read_string_attribute(summary.id(), name); });
-                else if (v.kind == H5T_INTEGER)
-                    v.integer =
-                        reading(what, [&] { return h5::read_int_attribute(summary.id(), name); });
-                else
-                    v.real = reading(what,
-                                     [&] { return h5::read_double_attribute(summary.id(), name); });
-                c.summary.emplace_back(name, std::move(v));
-            }
-        }
+        c.summary = read_summary(f);
         c.curve = read_ragged_part(f, layout::curve);
         c.events = read_ragged_part(f, layout::events);
         c.main_crack = main_crack_path(f);
@@ -471,6 +475,49 @@ RecordStamp read_record_stamp(const std::filesystem::path& path) {
     }
 }
 
+RecordSummary read_record_summary(const std::filesystem::path& path) {
+    try {
+        h5::quiet_errors();
+        const Handle file = h5::open_file_read(path.string());
+        RecordSummary out;
+        out.stamp = read_stamp(file.id());
+        for (const auto& [name, v] : read_summary(file.id())) {
+            if (v.kind == H5T_STRING)
+                out.texts[name] = v.text;
+            else
+                out.numbers[name] = v.kind == H5T_INTEGER ? static_cast<double>(v.integer) : v.real;
+        }
+        return out;
+    } catch (const Damage& d) {
+        throw FileError(path.string() + ": not a readable study record (" + d.reason + ")");
+    } catch (const std::exception& e) {
+        throw FileError(path.string() + ": not a readable study record (" + e.what() + ")");
+    }
+}
+
+namespace {
+
+// The attributes of a cell beyond the table: a precision target's outcome, a companion's parent.
+void write_cell_attributes(hid_t g, const StudyCell& cell) {
+    if (!cell.cross_check_of.empty()) {
+        h5::attribute(g, layout::study_cross_check_of, cell.cross_check_of);
+        h5::attribute(g, layout::study_cross_check_name, cell.cross_check_name);
+    }
+    if (!cell.precision)
+        return;
+    const CellPrecision& p = *cell.precision;
+    h5::attribute(g, layout::study_precision_stopped, p.stopped);
+    h5::attribute(g, layout::study_precision_rounds, p.rounds);
+    h5::attribute(g, layout::study_precision_quantities, p.quantities);
+    h5::attribute(g, layout::study_precision_n, p.n);
+    h5::attribute(g, layout::study_precision_estimate, p.estimate);
+    h5::attribute(g, layout::study_precision_half_width, p.half_width);
+    h5::attribute(g, layout::study_precision_target, p.target);
+    h5::attribute(g, layout::study_precision_reached, p.reached);
+}
+
+} // namespace
+
 MergeOutcome write_study_file(const std::filesystem::path& study_dir,
                               const std::vector<StudyCell>& cells, const std::string& study_hash,
                               const std::vector<std::pair<std::string, std::string>>& provenance) {
@@ -493,7 +540,9 @@ MergeOutcome write_study_file(const std::filesystem::path& study_dir,
                 h5::attribute(g.id(), "case", cell.case_name);
                 h5::attribute(g.id(), "variant", cell.variant);
                 h5::attribute(g.id(), "config", cell.config_toml);
-                h5::attribute(g.id(), "realisations", static_cast<std::int64_t>(rows));
+                h5::attribute(g.id(), layout::study_cell_realisations,
+                              static_cast<std::int64_t>(rows));
+                write_cell_attributes(g.id(), cell);
                 // The fixed columns, then the records' /summary attributes by name.
                 std::vector<std::string> order{"realisation", "packing_seed", "fibre_seed",
                                                "status",      "message",      "record",

@@ -11,6 +11,8 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -50,12 +52,36 @@ RecordCheck check_record(const std::filesystem::path& path, const std::string& s
 // The stamp of a record check_record accepted; throws FileError otherwise.
 RecordStamp read_record_stamp(const std::filesystem::path& path);
 
+// What the rounds of a precision study read of a record: its stamp and its /summary attributes
+// (floating-point and integer ones as numbers; strings as texts; a realisation that did not run
+// has none). Reads no dataset (check_record does): for a record check_record accepted, or one
+// just written. Throws FileError when it is not a record.
+struct RecordSummary {
+    RecordStamp stamp;
+    std::map<std::string, double> numbers;
+    std::map<std::string, std::string> texts;
+};
+RecordSummary read_record_summary(const std::filesystem::path& path);
+
+// A cell a precision target sized: why it stopped, its rounds, and per quantity what
+// studies/precision.hpp found (layout.hpp's precision_* attributes).
+struct CellPrecision {
+    std::string stopped; // "targets_reached", "max_realisations", "none_ran" or "running"
+    std::int64_t rounds = 0;
+    std::vector<std::string> quantities;
+    std::vector<std::int64_t> n, reached; // reached: 1 or 0
+    std::vector<double> estimate, half_width, target;
+};
+
 // One cell of a study (case × variant) as the merge sees it: its resolved config, and per
-// realisation the record's path (relative to the study folder) and the seeds it was given.
+// realisation the record's path (relative to the study folder) and the seeds it was given; a
+// precision study's outcome for the cell; a cross-check companion's parent variant and name.
 struct StudyCell {
     std::string case_name, variant, config_toml;
     std::vector<std::string> records;
     std::vector<std::int64_t> packing_seeds, fibre_seeds;
+    std::optional<CellPrecision> precision;
+    std::string cross_check_of, cross_check_name;
 };
 
 // Merges the records under `study_dir` into study_dir/study.h5 (atomically): per cell the table

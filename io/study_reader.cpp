@@ -41,6 +41,25 @@ RaggedColumns read_ragged(hid_t cell, const std::string& name, std::size_t rows,
     return r;
 }
 
+// A precision study's attributes of a cell; their arrays one entry per quantity.
+CellPrecision read_precision(hid_t cell, const std::string& where) {
+    CellPrecision p;
+    p.stopped = h5::read_string_attribute(cell, layout::study_precision_stopped);
+    p.rounds = h5::read_int_attribute(cell, layout::study_precision_rounds);
+    p.quantities = h5::read_string_array_attribute(cell, layout::study_precision_quantities);
+    p.n = h5::read_int_array_attribute(cell, layout::study_precision_n);
+    p.reached = h5::read_int_array_attribute(cell, layout::study_precision_reached);
+    p.estimate = h5::read_double_array_attribute(cell, layout::study_precision_estimate);
+    p.half_width = h5::read_double_array_attribute(cell, layout::study_precision_half_width);
+    p.target = h5::read_double_array_attribute(cell, layout::study_precision_target);
+    const std::size_t q = p.quantities.size();
+    if (p.n.size() != q || p.reached.size() != q || p.estimate.size() != q ||
+        p.half_width.size() != q || p.target.size() != q)
+        throw FileError(where + ": its precision_* attributes disagree in length (" +
+                        std::to_string(q) + " quantities)");
+    return p;
+}
+
 StudyCellData read_cell(hid_t file, const std::string& case_name, const std::string& variant) {
     const std::string where = std::string(layout::study_cells) + '/' + case_name + '/' + variant;
     const Handle g = h5::open_group(file, where);
@@ -53,6 +72,12 @@ StudyCellData read_cell(hid_t file, const std::string& case_name, const std::str
         c.box_width = h5::read_double_attribute(g.id(), layout::study_box_width);
         c.box_height = h5::read_double_attribute(g.id(), layout::study_box_height);
     }
+    if (H5Aexists(g.id(), layout::study_cross_check_of) > 0) {
+        c.cross_check_of = h5::read_string_attribute(g.id(), layout::study_cross_check_of);
+        c.cross_check_name = h5::read_string_attribute(g.id(), layout::study_cross_check_name);
+    }
+    if (H5Aexists(g.id(), layout::study_precision_stopped) > 0)
+        c.precision = read_precision(g.id(), where);
     if (!h5::exists(g.id(), layout::study_table))
         throw FileError(where + " has no " + layout::study_table + " table");
     const Handle t = h5::open_group(g.id(), layout::study_table);

@@ -7,11 +7,14 @@
 // the file and what is wrong.
 #pragma once
 
+#include "study_file.hpp" // CellPrecision
+
 #include <hdf5.h>
 
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -37,6 +40,11 @@ struct StudyCellData {
     RaggedColumns main_crack;                 // "xy": the main crack's polyline
     RaggedColumns failed;                     // "xy": final positions of the failed disks
     double box_width = 0.0, box_height = 0.0; // the specimen [0, w] × [0, h]; 0 if unknown
+    // A cross-check's companion cell (layout.hpp): the variant of its parent cell, whose
+    // realisation r it ran again on the same seeds, and the cross-check's name; empty otherwise.
+    std::string cross_check_of, cross_check_name;
+    // A cell a precision target sized: why it stopped, and each quantity's interval.
+    std::optional<CellPrecision> precision;
 };
 
 struct StudyData {

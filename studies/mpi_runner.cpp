@@ -1,7 +1,9 @@
 #include "mpi_runner.hpp"
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
+#include <deque>
 
 #if defined(CDEM_WITH_MPI)
 #include <mpi.h>
@@ -28,9 +30,10 @@ bool mpi_available() {
 
 namespace {
 
-constexpr int tag_request =
-    1; // worker → 0: [code, busy ms]; code 0 ready, 1 done, 2 done and failed
-constexpr int tag_work = 2;  // 0 → worker: the index into the pending list, −1: stop
+// worker → 0: [code, busy ms, cell, realisation]; code 0 ready, 1 done, 2 done and did not end
+// normally (the realisation of the last reply)
+constexpr int tag_request = 1;
+constexpr int tag_work = 2;  // 0 → worker: [cell, realisation], cell −1: stop
 constexpr int tag_error = 3; // worker → 0: its record could not be written
 
 struct Finalizer {
@@ -42,6 +45,113 @@ struct Finalizer {
     }
 };
 
+void send_item(std::int64_t cell, std::int64_t realisation, int to) {
+    std::int64_t reply[2] = {cell, realisation};
+    MPI_Send(reply, 2, MPI_INT64_T, to, tag_work, MPI_COMM_WORLD);
+}
+
+// Rank 0: the rounds (RoundPlan), each realisation to the next worker that asks. A worker that
+// asks while the realisations left are all running waits: their cells' next rounds may bring
+// more. Every worker is told to stop once nothing is queued or running.
+StudyOutcome hand_out(const ResolvedStudy& study, const std::filesystem::path& dir,
+                      const RunOptions& options, const ProgressFn& progress, int size) {
+    StudyOutcome out;
+    std::int64_t found = 0;
+    RoundPlan plan = study_plan(study, dir, options.shard, options.shards, &found);
+    const std::vector<WorkItem> first = plan.start();
+    std::deque<WorkItem> queue(first.begin(), first.end());
+    out.already = found;
+    Progress p{0, static_cast<std::int64_t>(queue.size()), 0, 1, plan.most_rounds()};
+    if (progress)
+        progress(p);
+    std::vector<int> idle;
+    std::int64_t in_flight = 0;
+    int active = size - 1;
+    std::string error; // a worker's write failure, or a quantity the records do not have
+    while (active > 0) {
+        std::int64_t message[4];
+        MPI_Status status;
+        MPI_Recv(message, 4, MPI_INT64_T, MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &status);
+        if (status.MPI_TAG == tag_error) {
+            --in_flight;
+            error = "a worker could not write its record (rank " +
+                    std::to_string(status.MPI_SOURCE) + "): see its message";
+        } else if (message[0] != 0) {
+            --in_flight;
+            ++p.done;
+            p.failed += message[0] == 2;
+            out.busy_seconds += 1e-3 * static_cast<double>(message[1]);
+            try {
+                if (error.empty() && options.shards == 1)
+                    for (const WorkItem& w :
+                         plan.recorded({static_cast<std::size_t>(message[2]), message[3]}))
+                        queue.push_back(w);
+            } catch (const StudyError& e) {
+                error = e.what();
+            }
+            p.total = p.done + in_flight + static_cast<std::int64_t>(queue.size());
+            p.round = plan.current_round();
+            if (progress)
+                progress(p);
+        }
+        idle.push_back(status.MPI_SOURCE);
+        while (!idle.empty()) {
+            const bool stop = !error.empty() || (queue.empty() && in_flight == 0);
+            if (!stop && queue.empty())
+                break; // wait for the realisations running: they may bring a round
+            const int worker = idle.back();
+            idle.pop_back();
+            if (stop) {
+                send_item(-1, -1, worker);
+                --active;
+                continue;
+            }
+            send_item(static_cast<std::int64_t>(queue.front().cell), queue.front().realisation,
+                      worker);
+            queue.pop_front();
+            ++in_flight;
+        }
+    }
+    out.realisations = plan.realisations();
+    out.ran = p.done;
+    out.failed = p.failed;
+    if (!error.empty())
+        throw StudyError(error);
+    return out;
+}
+
+// A worker rank: asks rank 0 for a realisation, runs it (writing its record), reports, until
+// told to stop.
+StudyOutcome work_for_rank_zero(const ResolvedStudy& study, const std::filesystem::path& dir,
+                                int rank) {
+    StudyOutcome out;
+    std::int64_t message[4] = {0, 0, -1, -1};
+    int tag = tag_request;
+    for (;;) {
+        MPI_Send(message, 4, MPI_INT64_T, 0, tag, MPI_COMM_WORLD);
+        std::int64_t item[2] = {-1, -1};
+        MPI_Recv(item, 2, MPI_INT64_T, 0, tag_work, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+        if (item[0] < 0)
+            return out;
+        try {
+            const io::RecordStamp s =
+                run_realisation(study, {static_cast<std::size_t>(item[0]), item[1]}, dir);
+            const bool normal = s.status == "failed" || s.status == "max_strain";
+            message[0] = normal ? 1 : 2;
+            message[1] = static_cast<std::int64_t>(1e3 * s.run_time);
+            message[2] = item[0];
+            message[3] = item[1];
+            tag = tag_request;
+            ++out.ran;
+            out.failed += !normal;
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "error: rank %d: %s\n", rank, e.what());
+            message[0] = 0;
+            tag = tag_error;
+        }
+    }
+}
+
 } // namespace
 
 StudyOutcome run_study_mpi(const ResolvedStudy& study, const std::filesystem::path& dir,
@@ -52,6 +162,7 @@ StudyOutcome run_study_mpi(const ResolvedStudy& study, const std::filesystem::pa
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
     MPI_Comm_size(MPI_COMM_WORLD, &size);
     *rank_out = rank;
+    check_options(study, options);
     if (size == 1) {
         prepare_folder(study, dir, options.force);
         return run_study(study, dir, options, progress);
@@ -76,91 +187,13 @@ StudyOutcome run_study_mpi(const ResolvedStudy& study, const std::filesystem::pa
     }
 
     const auto start = std::chrono::steady_clock::now();
-    StudyOutcome out;
-    out.realisations =
-        static_cast<std::int64_t>(study.cells.size()) * study.definition.realisations;
-    if (rank == 0) {
-        const std::vector<WorkItem> work = pending(study, dir, options.shard, options.shards);
-        out.already = shard_size(study, options.shard, options.shards) -
-                      static_cast<std::int64_t>(work.size());
-        // The pending list to every worker: the same order, so an index names the same item.
-        std::vector<std::int64_t> flat;
-        for (const WorkItem& w : work) {
-            flat.push_back(static_cast<std::int64_t>(w.cell));
-            flat.push_back(w.realisation);
-        }
-        std::int64_t n = static_cast<std::int64_t>(work.size());
-        MPI_Bcast(&n, 1, MPI_INT64_T, 0, MPI_COMM_WORLD);
-        if (n > 0)
-            MPI_Bcast(flat.data(), static_cast<int>(2 * n), MPI_INT64_T, 0, MPI_COMM_WORLD);
-        Progress p{0, n, 0};
-        if (progress)
-            progress(p);
-        std::int64_t next = 0;
-        int active = size - 1;
-        bool failed_write = false;
-        std::string write_error;
-        while (active > 0) {
-            std::int64_t message[2];
-            MPI_Status status;
-            MPI_Recv(message, 2, MPI_INT64_T, MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &status);
-            if (status.MPI_TAG == tag_error) {
-                failed_write = true;
-                write_error = "a worker could not write its record (rank " +
-                              std::to_string(status.MPI_SOURCE) + "): see its message";
-            } else if (message[0] != 0) {
-                ++p.done;
-                p.failed += message[0] == 2;
-                out.busy_seconds += 1e-3 * static_cast<double>(message[1]);
-                if (progress)
-                    progress(p);
-            }
-            std::int64_t reply = -1;
-            if (!failed_write && next < n)
-                reply = next++;
-            MPI_Send(&reply, 1, MPI_INT64_T, status.MPI_SOURCE, tag_work, MPI_COMM_WORLD);
-            if (reply < 0)
-                --active;
-        }
-        out.ran = p.done;
-        out.failed = p.failed;
-        if (failed_write)
-            throw StudyError(write_error);
-        if (options.shards == 1) {
-            CollectOutcome merged = collect(dir);
-            out.merged = merged.merged;
-            out.damaged = std::move(merged.damaged);
-            out.replaced = std::move(merged.replaced);
-        }
-    } else {
-        std::int64_t n = 0;
-        MPI_Bcast(&n, 1, MPI_INT64_T, 0, MPI_COMM_WORLD);
-        std::vector<std::int64_t> flat(static_cast<std::size_t>(2 * n));
-        if (n > 0)
-            MPI_Bcast(flat.data(), static_cast<int>(2 * n), MPI_INT64_T, 0, MPI_COMM_WORLD);
-        std::int64_t message[2] = {0, 0};
-        int tag = tag_request;
-        for (;;) {
-            MPI_Send(message, 2, MPI_INT64_T, 0, tag, MPI_COMM_WORLD);
-            std::int64_t k = -1;
-            MPI_Recv(&k, 1, MPI_INT64_T, 0, tag_work, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-            if (k < 0)
-                break;
-            const WorkItem item{static_cast<std::size_t>(flat[2 * k]), flat[2 * k + 1]};
-            try {
-                const io::RecordStamp s = run_realisation(study, item, dir);
-                const bool normal = s.status == "failed" || s.status == "max_strain";
-                message[0] = normal ? 1 : 2;
-                message[1] = static_cast<std::int64_t>(1e3 * s.run_time);
-                tag = tag_request;
-                ++out.ran;
-                out.failed += !normal;
-            } catch (const std::exception& e) {
-                std::fprintf(stderr, "error: rank %d: %s\n", rank, e.what());
-                message[0] = 0;
-                tag = tag_error;
-            }
-        }
+    StudyOutcome out = rank == 0 ? hand_out(study, dir, options, progress, size)
+                                 : work_for_rank_zero(study, dir, rank);
+    if (rank == 0 && options.shards == 1) {
+        CollectOutcome merged = collect(dir);
+        out.merged = merged.merged;
+        out.damaged = std::move(merged.damaged);
+        out.replaced = std::move(merged.replaced);
     }
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return out;

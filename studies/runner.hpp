@@ -11,6 +11,9 @@
 // temporary, fsync, rename), and a run of the same study skips every valid record. A record that
 // fails its check (cut short, corrupt, another schema version, another study's) is set aside as
 // .corrupt and re-run; collect merges the valid records and reports the damaged ones.
+//
+// A precision study runs in rounds (RoundPlan): each cell's next round is decided from its
+// records when its current round is recorded whole, so what runs depends on the results alone.
 #pragma once
 
 #include "io/study_file.hpp"
@@ -20,6 +23,7 @@
 #include <filesystem>
 #include <functional>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -37,9 +41,12 @@ struct RunOptions {
     bool force = false; // replace another study in the folder
 };
 
-// Realisations done (of those this run had to do), of which did not end normally.
+// Realisations done (of those this run has to do, as far as the rounds are decided), of which
+// did not end normally; the highest round a cell is in, and the most rounds a cell can have (1
+// and 1 without a precision target).
 struct Progress {
     std::int64_t done = 0, total = 0, failed = 0;
+    std::int64_t round = 1, rounds = 1;
 };
 using ProgressFn = std::function<void(const Progress&)>;
 
@@ -57,6 +64,69 @@ struct StudyOutcome {
     double busy_seconds = 0.0; // sum of the realisations' run times
 };
 
+// The rounds of a study: which realisations each cell runs. A cell of fixed count (no precision
+// target, or a cross-check's companion) has one round. A cell a precision target sizes starts
+// with study.realisations; whenever its round is recorded whole it stops (every target reached,
+// the cap reached, or none of its realisations ran to its end) or gets `round` more, ids going
+// on (n, n + 1, ...). The decisions read the records only, so replayed from the records on disk
+// (a resumed study, collect) they are the same; the caller serialises the calls.
+class RoundPlan {
+  public:
+    // Whether realisation r of a cell has a valid record (a damaged one may be set aside).
+    using HasRecord = std::function<bool(std::size_t cell, std::int64_t realisation)>;
+    // The summary of a realisation that has a valid record.
+    using ReadSummary =
+        std::function<io::RecordSummary(std::size_t cell, std::int64_t realisation)>;
+
+    struct CellState {
+        std::int64_t count = 0;       // realisations 0 .. count − 1: the rounds decided so far
+        std::int64_t round = 1;       // the round it is in (or stopped after)
+        std::int64_t outstanding = 0; // of its current round, without a record
+        bool open = true;
+        std::string stopped; // why a precision cell stopped (io::CellPrecision::stopped)
+    };
+
+    RoundPlan(const ResolvedStudy& study, HasRecord has_record, ReadSummary read_summary);
+    // Replays the rounds recorded whole; returns the realisations without a record of every
+    // open cell's current round, in study order (cells, then realisations).
+    std::vector<WorkItem> start();
+    // `item` (of those returned) is recorded now: the realisations of its cell's next round
+    // when this completes its round and the cell goes on. Throws StudyError when a quantity of
+    // the precision target is not a column of the cell's records (checked at its first round).
+    std::vector<WorkItem> recorded(const WorkItem& item);
+    // The precision of a cell over its realisations recorded so far (those that ran).
+    std::vector<QuantityPrecision> precision(std::size_t cell);
+
+    [[nodiscard]] const std::vector<CellState>& cells() const { return cells_; }
+    [[nodiscard]] std::int64_t most_rounds() const;
+    // the highest round of an open cell (of any cell once all have stopped)
+    [[nodiscard]] std::int64_t current_round() const;
+    [[nodiscard]] std::int64_t realisations() const; // the sum of the counts
+
+  private:
+    std::vector<WorkItem> missing(std::size_t cell, std::int64_t from);
+    std::vector<WorkItem> next_rounds(std::size_t cell);
+    void decide(std::size_t cell);
+
+    const ResolvedStudy& study_;
+    HasRecord has_record_;
+    ReadSummary read_summary_;
+    std::vector<CellState> cells_;
+    // per cell and realisation: the summary read (once), when its record is valid
+    std::vector<std::vector<std::optional<io::RecordSummary>>> summaries_;
+    std::vector<std::vector<char>> valid_;
+};
+
+// The plan of a run in `dir`: records checked (a damaged one set aside, to be run again) for
+// shard k of n's realisations only (another shard's are taken as recorded: with shards every
+// count is fixed); `found` counts the valid records met. `study` and `found` must outlive it.
+RoundPlan study_plan(const ResolvedStudy& study, const std::filesystem::path& dir, int shard,
+                     int shards, std::int64_t* found);
+
+// Refuses options a study cannot take (StudyError): shards of a precision study, whose rounds
+// need every shard's results.
+void check_options(const ResolvedStudy& study, const RunOptions& options);
+
 // Creates the folder and its definition, or checks that it holds this study (the hash): another
 // study is refused (StudyError) unless force, which removes its records and study.h5.
 void prepare_folder(const ResolvedStudy& study, const std::filesystem::path& dir, bool force);
@@ -64,14 +134,16 @@ void prepare_folder(const ResolvedStudy& study, const std::filesystem::path& dir
 ResolvedStudy read_folder(const std::filesystem::path& dir);
 
 // The realisations without a valid record, in study order (cells, then realisations), those of
-// shard k of n only (global index % n == k). A damaged record (io::check_record's reasons) is
+// shard k of n only (global index % n == k); of a precision study, those of each cell's current
+// round (RoundPlan::start). A damaged record (io::check_record's reasons) is
 // renamed rNNNNNN.h5.corrupt (rNNNNNN.h5.2.corrupt, ... if that name is taken: no earlier one is
 // overwritten) and run again, with a line on stderr; one that cannot be renamed is left alone
 // and not run (its bytes are never overwritten), so collect reports it.
 std::vector<WorkItem> pending(const ResolvedStudy& study, const std::filesystem::path& dir,
                               int shard = 0, int shards = 1);
 
-// How many of the study's realisations fall in shard k of n (global index % n == k).
+// How many of the study's realisations fall in shard k of n (global index % n == k; a study of
+// fixed counts: cells one after another).
 std::int64_t shard_size(const ResolvedStudy& study, int shard, int shards);
 
 // Runs one realisation and writes its record. Never throws for the realisation's own failures
@@ -90,6 +162,7 @@ StudyOutcome run_study(const ResolvedStudy& study, const std::filesystem::path& 
 // left as it is (reported in `damaged`; `cdem study` sets it aside and runs it again); a
 // missing one is neither (its row says "missing").
 struct CollectOutcome {
+    std::int64_t realisations = 0; // in study.h5: every cell's count (precision rounds decided)
     std::int64_t merged = 0;
     std::vector<io::DamagedRecord> damaged;
     std::string replaced; // "DIR/study.h5: what was wrong"; empty if it was readable or absent
