@@ -88,6 +88,17 @@ foreach(part threads shards resume mpi failure rerun refuse layout diskfull kill
                    ${CMAKE_CURRENT_BINARY_DIR}/study_check ${part})
   set_tests_properties(study_${part} PROPERTIES TIMEOUT 900 LABELS study)
 endforeach()
+# A precision study sized in rounds (tests/data/study_precision.toml: stops where SciPy's
+# intervals say; the same results on 1 and 2 threads, killed and resumed, over 3 MPI ranks) and
+# a study with a sweep and a cross-check (tests/data/study_cross_check.toml: companions on their
+# parents' seeds, the sweep equal to its variants written out).
+foreach(part precision cross_check)
+  add_test(NAME study_${part}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_study.py $<TARGET_FILE:cdem>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/data/study_${part}.toml
+                   ${CMAKE_CURRENT_BINARY_DIR}/study_check ${part})
+  set_tests_properties(study_${part} PROPERTIES TIMEOUT 900 LABELS study)
+endforeach()
 cdem_test(test_study)
 target_link_libraries(test_study PRIVATE cdem_study)
 cdem_test(test_stats)

@@ -6,11 +6,15 @@ writing a record and collecting); a damaged record is set aside, and collect mer
 and names it with what is wrong; bad study folders are refused; output that cannot be written
 stops the study cleanly and it resumes; a failing realisation is recorded; a realisation re-runs
 alone bit for bit; another study's folder is refused; a cell with loading.solver =
-"quasi-static" runs through cdem study and cdem stats beside the explicit one.
+"quasi-static" runs through cdem study and cdem stats beside the explicit one; a precision study
+stops each cell where its targets say, with the same results on any thread count, over MPI and
+through kills; a cross-check's companion cells run their parents' realisations; a sweep is the
+study of its variants written out.
 
 Usage: tests/check_study.py CDEM STUDY.toml WORK_DIR PART [--seed S] [--kills K]
 PART: threads | shards | resume | mpi | failure | rerun | refuse | layout | diskfull | kills |
-      damaged | quasi_static
+      damaged | quasi_static (STUDY.toml: tests/data/study_tiny.toml); precision
+      (tests/data/study_precision.toml); cross_check (tests/data/study_cross_check.toml)
 
 Two runs are compared dataset by dataset and attribute by attribute (the bytes of each array):
 every record file of the study folder and study.h5, leaving out only /provenance, the
@@ -337,6 +341,43 @@ def partials(folder):
     return out
 
 
+def valid_records(folder):
+    return [r for r in records_of(folder) if r.endswith(".h5")]
+
+
+def check_nothing_lost(folder, before, label):
+    lost = sorted(set(before) - set(valid_records(folder)))
+    if lost:
+        fail(f"{label}: records lost: {lost}")
+
+
+def kills_while_running(cmd, out, rng, straight, count, moments=(0.05, 0.5)):
+    """`count` SIGKILLs of `cmd` (a study into `out`) at seeded random moments, a fraction
+    `moments` of the straight run's time `straight` after each start; each run resumes the last.
+    A run that ends before its kill is let be (a finished folder is removed to start over, the
+    kills need work to interrupt). Every record on disk before a kill must be there after it."""
+    kills = attempts = 0
+    while kills < count:
+        attempts += 1
+        if attempts > 10 * max(count, 20):
+            fail("too many runs ended before their kill")
+        if os.path.exists(os.path.join(out, "study.h5")):
+            shutil.rmtree(out)
+        before = valid_records(out) if os.path.exists(out) else []
+        p = subprocess.Popen(cmd)
+        try:
+            p.wait(timeout=rng.uniform(*moments) * straight)
+            if p.returncode != 0:
+                fail(f"a resumed run failed with status {p.returncode}")
+            continue
+        except subprocess.TimeoutExpired:
+            p.send_signal(signal.SIGKILL)
+            p.wait()
+        kills += 1
+        check_nothing_lost(out, before, f"run-phase kill {kills}")
+        print(f"  run kill {kills}: {len(valid_records(out))} records", flush=True)
+
+
 def part_kills(args):
     """Seeded kills (SIGKILL) in the three phases of a study, --kills of them in all (at least
     20 by default from ctest): while realisations run (at random moments), while a record is
@@ -360,43 +401,14 @@ def part_kills(args):
     cmd = [args.cdem, "study", args.study, "-o", out, "--quiet", "--threads", "2"]
     paused = dict(os.environ, CDEM_FAULT_WRITE_PAUSE="0.5")
 
-    def valid_records():
-        return [r for r in records_of(out) if r.endswith(".h5")]
-
-    def check_nothing_lost(before, label):
-        after = valid_records()
-        lost = sorted(set(before) - set(after))
-        if lost:
-            fail(f"{label}: records lost: {lost}")
-
-    kills = {"run": 0, "write": 0, "collect": 0}
-    attempts = 0
-    # 1. at random moments while realisations run; a run that ends first is let be (the next
-    #    phase starts from a finished or unfinished folder alike)
-    while kills["run"] < in_run:
-        attempts += 1
-        if attempts > 10 * total:
-            fail("too many runs ended before their kill")
-        if os.path.exists(os.path.join(out, "study.h5")):
-            shutil.rmtree(out)  # finished: start over, the run phase needs work to kill
-        before = valid_records() if os.path.exists(out) else []
-        p = subprocess.Popen(cmd)
-        try:
-            p.wait(timeout=rng.uniform(0.05, 0.5) * straight)
-            if p.returncode != 0:
-                fail(f"a resumed run failed with status {p.returncode}")
-            continue
-        except subprocess.TimeoutExpired:
-            p.send_signal(signal.SIGKILL)
-            p.wait()
-        kills["run"] += 1
-        check_nothing_lost(before, f"run-phase kill {kills['run']}")
-        print(f"  run kill {kills['run']}: {len(valid_records())} records", flush=True)
+    kills = {"run": in_run, "write": 0, "collect": 0}
+    # 1. at random moments while realisations run
+    kills_while_running(cmd, out, rng, straight, in_run)
     # 2. inside a record's write: killed while its temporary is half written
     while kills["write"] < in_write:
         if os.path.exists(os.path.join(out, "study.h5")):
             shutil.rmtree(out)
-        before = valid_records() if os.path.exists(out) else []
+        before = valid_records(out) if os.path.exists(out) else []
         p = subprocess.Popen(cmd, env=paused)
         # inside the k-th write of this run (k seeded), so the kills hit different records
         target, seen = rng.randint(1, 4), set()
@@ -412,9 +424,9 @@ def part_kills(args):
         p.send_signal(signal.SIGKILL)
         p.wait()
         kills["write"] += 1
-        check_nothing_lost(before, f"write-phase kill {kills['write']}")
+        check_nothing_lost(out, before, f"write-phase kill {kills['write']}")
         print(f"  write kill {kills['write']}: {partials(out)} left half written, "
-              f"{len(valid_records())} records", flush=True)
+              f"{len(valid_records(out))} records", flush=True)
     # every realisation recorded, then kills inside collect's write of study.h5
     p = subprocess.run([args.cdem, "study", args.study, "-o", out, "--quiet", "--threads", "2"])
     if p.returncode != 0:
@@ -655,6 +667,234 @@ def part_damaged(args):
     print("bad folders: exit status 2 and the file named; --from-study reads no study.h5")
 
 
+RAN = ("failed", "max_strain")
+
+
+def precision_at(table, k, target):
+    """Each quantity's (half-width, target half-width, reached) over realisations 0..k-1 that ran,
+    by SciPy: the mean's t-interval, or Wilson's interval of a proportion."""
+    from scipy import stats
+    status = [x.decode() for x in table["status"][()][:k]]
+    ran = [i for i in range(k) if status[i] in RAN]
+    out = []
+    for q in target["quantities"]:
+        if "=" in q:
+            column, value = q.split("=", 1)
+            texts = [table[column][()][i].decode() for i in ran]
+            ci = stats.binomtest(texts.count(value), len(texts)).proportion_ci(
+                confidence_level=target["level"], method="wilson")
+            half, aim = (ci.high - ci.low) / 2, target["proportion_half_width"]
+        else:
+            x = table[q][()][ran]
+            x = x[~np.isnan(x)]
+            mean = x.mean()
+            half = (stats.t.ppf(0.5 + target["level"] / 2, len(x) - 1) * x.std(ddof=1)
+                    / np.sqrt(len(x)))
+            aim = target["relative_half_width"] * abs(mean)
+        out.append((half, aim, half <= aim))
+    return out
+
+
+def check_precision(folder, target, first, cap, step):
+    """Every cell stopped where its precision says: at each earlier round boundary some target
+    was not met, at its count every target is met or the cap reached; its attributes say so.
+    Returns {cell: (count, stopped)}."""
+    outcome = {}
+    with h5py.File(os.path.join(folder, "study.h5"), "r") as f:
+        for case in f["cells"]:
+            for variant in f["cells"][case]:
+                cell = f["cells"][case][variant]
+                n = int(cell.attrs["realisations"])
+                t = cell["realisations"]
+                boundaries = list(range(first, cap, step)) + [cap]
+                if n not in boundaries:
+                    fail(f"{case}/{variant}: {n} realisations, not a round boundary {boundaries}")
+                for k in boundaries[:boundaries.index(n)]:
+                    if all(r for _, _, r in precision_at(t, k, target)):
+                        fail(f"{case}/{variant}: every target met at {k}, yet it ran {n}")
+                at_n = precision_at(t, n, target)
+                reached = all(r for _, _, r in at_n)
+                stopped = cell.attrs["precision_stopped"]
+                expected = "targets_reached" if reached else "max_realisations"
+                if not reached and n != cap:
+                    fail(f"{case}/{variant}: stopped at {n}, targets not met, below the cap {cap}")
+                if stopped != expected:
+                    fail(f"{case}/{variant}: precision_stopped {stopped}, expected {expected}")
+                if list(cell.attrs["precision_reached"]) != [int(r) for _, _, r in at_n]:
+                    fail(f"{case}/{variant}: precision_reached {cell.attrs['precision_reached']}")
+                if cell.attrs["precision_rounds"] != boundaries.index(n) + 1:
+                    fail(f"{case}/{variant}: precision_rounds {cell.attrs['precision_rounds']}")
+                half = [h for h, _, _ in at_n]
+                if not np.allclose(cell.attrs["precision_half_width"], half, rtol=1e-9, atol=0):
+                    fail(f"{case}/{variant}: half-widths {cell.attrs['precision_half_width']}, "
+                         f"SciPy's {half}")
+                outcome[f"{case}/{variant}"] = (n, stopped)
+                print(f"  {case}/{variant}: {n} realisations, {stopped}, half-widths {half} "
+                      f"against {[a for _, a, _ in at_n]}")
+    return outcome
+
+
+def part_precision(args):
+    """A precision study (tests/data/study_precision.toml): each cell stops where its targets
+    say (SciPy's intervals at every round boundary), the rounds happen (a cell runs to the cap, one
+    stops after the first round); the same records and study.h5 with 1 and 2 threads, run again,
+    killed and resumed (seeded kills while the rounds run) and over 3 MPI ranks; --shard refused;
+    collect, stats and run --from-study cope with cells of different counts."""
+    import tomllib
+    target = tomllib.load(open(args.study, "rb"))["study"]["precision"]
+    first = tomllib.load(open(args.study, "rb"))["study"]["realisations"]
+    cap, step = target["max_realisations"], target["round"]
+    start = time.monotonic()
+    ref = reference(args)
+    straight = time.monotonic() - start
+    print(f"precision study: {straight:.1f} s on 2 threads")
+    outcome = check_precision(ref, target, first, cap, step)
+    if not any(n == cap and s == "max_realisations" for n, s in outcome.values()):
+        fail(f"no cell ran its rounds to the cap: {outcome}")
+    if not any(n == first and s == "targets_reached" for n, s in outcome.values()):
+        fail(f"no cell met its targets after the first round: {outcome}")
+    one = os.path.join(args.work, "one_thread")
+    study(args.cdem, args.study, one, "--threads", "1")
+    compare_studies(ref, one)
+    p = study(args.cdem, args.study, one, "--threads", "2")  # run again: nothing to do
+    if f"{sum(n for n, _ in outcome.values())} already recorded, 0 run now" not in p.stdout:
+        fail(f"the study run again ran realisations: {p.stdout}")
+    compare_studies(ref, one)
+    out = os.path.join(args.work, "killed")
+    rng = random.Random(args.seed)
+    print(f"kills: seed {args.seed} (--seed to repeat)", flush=True)
+    cmd = [args.cdem, "study", args.study, "-o", out, "--quiet", "--threads", "2"]
+    kills_while_running(cmd, out, rng, straight, 3, moments=(0.1, 0.9))
+    # and killed inside a later round: once a seeded number of records beyond the first round's
+    # are there (the kill lands while the rounds are decided from them)
+    total = sum(n for n, _ in outcome.values())
+    first_rounds = first * len(outcome)
+    for kill in range(2):
+        shutil.rmtree(out, ignore_errors=True)
+        target = rng.randint(first_rounds + 1, total - 1)
+        p = subprocess.Popen(cmd)
+        wait_for(lambda: len(valid_records(out)) >= target or p.poll() is not None, 120,
+                 f"{target} records")
+        p.send_signal(signal.SIGKILL)
+        p.wait()
+        before = valid_records(out)
+        print(f"  killed with {len(before)} records (first rounds: {first_rounds})", flush=True)
+        study(args.cdem, args.study, out, "--threads", "2")
+        check_nothing_lost(out, before, f"later-round kill {kill + 1}")
+        compare_studies(ref, out)
+    if shutil.which("mpirun"):
+        mpi = os.path.join(args.work, "mpi3")
+        run(["mpirun", "--oversubscribe", "-n", "3", args.cdem, "study", args.study, "-o", mpi,
+             "--quiet"], env=mpi_env())
+        compare_studies(ref, mpi)
+    else:
+        print("mpirun not found: the MPI run is part mpi's (scripts/setup-debian.sh)")
+    p = study(args.cdem, args.study, os.path.join(args.work, "sharded"), "--shard", "0/2",
+              expect=2)
+    expect_message(p, ["--shard 0/2", "precision target", "error: "], "a sharded precision study")
+    p = run([args.cdem, "collect", ref])
+    if f"collected {total} of {total} realisations" not in p.stdout:
+        fail(f"collect: {p.stdout}")
+    stats = json.loads(run([args.cdem, "stats", ref, "--json"]).stdout)
+    for c in stats["cases"]:
+        n = outcome[f"{c['case']}/{c['variant']}"][0]
+        if c["realisations"] != n or c["n"] != n:
+            fail(f"cdem stats counts {c['n']} of {c['realisations']} in {c['case']}, expected {n}")
+    # a realisation of a later round re-runs alone, bit for bit
+    late = [k for k, (n, _) in outcome.items() if n == cap][0].split("/")
+    rerun = os.path.join(args.work, "rerun.h5")
+    run([args.cdem, "run", "--from-study", ref, "--realisation", str(cap - 1), "--case", late[0],
+         "--variant", late[1], "-o", rerun, "--quiet"])
+    compare_h5_but_stamp(os.path.join(ref, f"records/{late[0]}/{late[1]}/r{cap - 1:06d}.h5"), rerun)
+    print(f"precision: {outcome}; the same results on 1 and 2 threads, run again, killed and "
+          f"resumed, over MPI")
+
+
+def compare_h5_but_stamp(record, run_file):
+    global SKIPPED_GROUPS
+    saved = SKIPPED_GROUPS
+    SKIPPED_GROUPS = SKIPPED_GROUPS | {"/study_record"}
+    try:
+        compare_h5(record, run_file)
+    finally:
+        SKIPPED_GROUPS = saved
+
+
+def written_out_twin(args):
+    """The cross-check study with its [[sweep]] written out as the [[variant]]s it makes."""
+    text = open(args.study).read()
+    at = text.index("[[sweep]]")
+    return study_copy(args, "written_out.toml", [(text[at:], """[[variant]]
+name = "weak"
+set = ["interface.strength=1.5e8"]
+
+[[variant]]
+name = "strong"
+set = ["interface.strength=450e6"]
+""")])
+
+
+def part_cross_check(args):
+    """A study with a sweep and a cross-check (tests/data/study_cross_check.toml): every cell has
+    its companion "<variant>_explicit" with the cross-check's realisations, recorded with its
+    parent's seeds (unpaired variants: each parent its own) and attributes naming the parent and
+    the cross-check; a companion realisation re-runs alone bit for bit; the same study with the
+    sweep written out as [[variant]]s is the same study (hash) with the same records."""
+    import tomllib
+    k = tomllib.load(open(args.study, "rb"))["study"]["cross_check"]["realisations"]
+    ref = reference(args)
+    with h5py.File(os.path.join(ref, "study.h5"), "r") as f:
+        cells = f["cells/single_fibre"]
+        parents = [v for v in cells if "cross_check_of" not in cells[v].attrs]
+        if sorted(parents) != ["strong", "weak"]:
+            fail(f"the parent cells: {parents}")
+        seeds = {}
+        for v in parents:
+            companion = cells[f"{v}_explicit"]
+            a, b = cells[v]["realisations"], companion["realisations"]
+            if companion.attrs["cross_check_of"] != v or \
+                    companion.attrs["cross_check_name"] != "explicit":
+                fail(f"{v}_explicit: attributes {dict(companion.attrs)}")
+            if companion.attrs["realisations"] != k or b["status"].shape != (k,):
+                fail(f"{v}_explicit: {companion.attrs['realisations']} realisations, expected {k}")
+            for column in ("packing_seed", "fibre_seed"):
+                if list(a[column][()][:k]) != list(b[column][()]):
+                    fail(f"{v}_explicit: {column} {b[column][()]} not the parent's "
+                         f"{a[column][()][:k]}")
+            if any(s.decode() not in RAN for s in b["status"][()]):
+                fail(f"{v}_explicit: statuses {b['status'][()]}")
+            seeds[v] = list(a["packing_seed"][()])
+            for r in range(k):
+                record = os.path.join(ref, f"records/single_fibre/{v}_explicit/r{r:06d}.h5")
+                parent = os.path.join(ref, f"records/single_fibre/{v}/r{r:06d}.h5")
+                with h5py.File(record, "r") as x, h5py.File(parent, "r") as y:
+                    for key in ("packing_seed", "fibre_seed"):
+                        if x["study_record"].attrs[key] != y["study_record"].attrs[key]:
+                            fail(f"{record}: {key} not its parent's")
+                    if x["config"].attrs["toml"] == y["config"].attrs["toml"]:
+                        fail(f"{record}: the same config as its parent")
+            if os.path.exists(os.path.join(ref, f"records/single_fibre/{v}_explicit/r{k:06d}.h5")):
+                fail(f"{v}_explicit ran more than {k} realisations")
+            print(f"  {v}: peak loads {a['peak_load'][()][:k]}, explicit {b['peak_load'][()]}")
+        if seeds["weak"] == seeds["strong"]:
+            fail("unpaired variants share their packings")
+    rerun = os.path.join(args.work, "rerun.h5")
+    run([args.cdem, "run", "--from-study", ref, "--realisation", "1", "--case", "single_fibre",
+         "--variant", "weak_explicit", "-o", rerun, "--quiet"])
+    compare_h5_but_stamp(os.path.join(ref, "records/single_fibre/weak_explicit/r000001.h5"), rerun)
+    p = run([args.cdem, "run", "--from-study", ref, "--realisation", str(k), "--case",
+             "single_fibre", "--variant", "weak_explicit", "-o", rerun], expect=2)
+    expect_message(p, [f"--realisation {k}", "weak_explicit", f"at most {k}"],
+                   "a companion realisation beyond the cross-check's")
+    twin = os.path.join(args.work, "twin")
+    study(args.cdem, written_out_twin(args), twin, "--threads", "2")
+    compare_studies(ref, twin)
+    stats = json.loads(run([args.cdem, "stats", ref, "--json"]).stdout)
+    if len(stats["cases"]) != 4:
+        fail(f"cdem stats: {len(stats['cases'])} cells, expected 4")
+    print("cross-check: companions on their parents' seeds; the sweep is its written-out twin")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("cdem")
@@ -662,7 +902,7 @@ def main():
     ap.add_argument("work")
     ap.add_argument("part", choices=["threads", "shards", "resume", "mpi", "failure", "rerun",
                                      "refuse", "layout", "diskfull", "kills", "damaged",
-                                     "quasi_static"])
+                                     "quasi_static", "precision", "cross_check"])
     ap.add_argument("--seed", type=int, default=int(os.environ.get("CDEM_TEST_SEED", "20261216")))
     ap.add_argument("--kills", type=int, default=20)
     args = ap.parse_args()

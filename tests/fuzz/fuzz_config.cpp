@@ -36,7 +36,8 @@ void check_study_round_trip(const cdem::study::ResolvedStudy& study) {
         finding("a study's definition reads back to other cells:\n" + study.text);
     for (std::size_t i = 0; i < study.cells.size(); ++i) {
         const auto &a = study.cells[i], &b = back.cells[i];
-        if (a.case_name != b.case_name || a.variant != b.variant || a.config_toml != b.config_toml)
+        if (a.case_name != b.case_name || a.variant != b.variant ||
+            a.config_toml != b.config_toml || a.cross_check_of != b.cross_check_of)
             finding("cell " + a.case_name + "/" + a.variant + " reads back differently");
         try {
             cdem::config::load_text(a.config_toml, "cell.toml");
@@ -70,8 +71,7 @@ void fuzz_study_definition(const std::string& text) {
     for (std::size_t i = 0; i < study.cells.size() && i < 4; ++i) {
         const auto& cell = study.cells[i];
         cdem::fuzz::expect_config_outcome("realisation_settings", [&] {
-            const auto seeds =
-                cdem::study::realisation_seeds(study.definition, cell.case_name, cell.variant, 0);
+            const auto seeds = cdem::study::realisation_seeds(study.definition, cell, 0);
             cdem::fuzz::check_round_trip(cdem::study::realisation_settings(cell, seeds));
         });
     }
