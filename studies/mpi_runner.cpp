@@ -50,55 +50,21 @@ void send_item(std::int64_t cell, std::int64_t realisation, int to) {
     MPI_Send(reply, 2, MPI_INT64_T, to, tag_work, MPI_COMM_WORLD);
 }
 
-// Rank 0: the rounds (RoundPlan), each realisation to the next worker that asks. A worker that
-// asks while the realisations left are all running waits: their cells' next rounds may bring
-// more. Every worker is told to stop once nothing is queued or running.
-StudyOutcome hand_out(const ResolvedStudy& study, const std::filesystem::path& dir,
-                      const RunOptions& options, const ProgressFn& progress, int size) {
-    StudyOutcome out;
-    std::int64_t found = 0;
-    RoundPlan plan = study_plan(study, dir, options.shard, options.shards, &found);
-    const std::vector<WorkItem> first = plan.start();
-    std::deque<WorkItem> queue(first.begin(), first.end());
-    out.already = found;
-    Progress p{0, static_cast<std::int64_t>(queue.size()), 0, 1, plan.most_rounds()};
-    if (progress)
-        progress(p);
+// Rank 0's workers: those waiting for a reply, the realisations queued and running.
+struct Workers {
+    std::deque<WorkItem> queue;
     std::vector<int> idle;
-    std::int64_t in_flight = 0;
-    int active = size - 1;
-    std::string error; // a worker's write failure, or a quantity the records do not have
-    while (active > 0) {
-        std::int64_t message[4];
-        MPI_Status status;
-        MPI_Recv(message, 4, MPI_INT64_T, MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &status);
-        if (status.MPI_TAG == tag_error) {
-            --in_flight;
-            error = "a worker could not write its record (rank " +
-                    std::to_string(status.MPI_SOURCE) + "): see its message";
-        } else if (message[0] != 0) {
-            --in_flight;
-            ++p.done;
-            p.failed += message[0] == 2;
-            out.busy_seconds += 1e-3 * static_cast<double>(message[1]);
-            try {
-                if (error.empty() && options.shards == 1)
-                    for (const WorkItem& w :
-                         plan.recorded({static_cast<std::size_t>(message[2]), message[3]}))
-                        queue.push_back(w);
-            } catch (const StudyError& e) {
-                error = e.what();
-            }
-            p.total = p.done + in_flight + static_cast<std::int64_t>(queue.size());
-            p.round = plan.current_round();
-            if (progress)
-                progress(p);
-        }
-        idle.push_back(status.MPI_SOURCE);
+    std::int64_t running = 0;
+    int active = 0; // not told to stop yet
+
+    // Replies to the waiting workers: a realisation each while any is queued; a stop when the
+    // study ends (nothing queued or running) or failed. A worker that asks while the
+    // realisations left are all running waits: their cells' next rounds may bring more.
+    void reply(bool failed) {
         while (!idle.empty()) {
-            const bool stop = !error.empty() || (queue.empty() && in_flight == 0);
+            const bool stop = failed || (queue.empty() && running == 0);
             if (!stop && queue.empty())
-                break; // wait for the realisations running: they may bring a round
+                return;
             const int worker = idle.back();
             idle.pop_back();
             if (stop) {
@@ -109,8 +75,53 @@ StudyOutcome hand_out(const ResolvedStudy& study, const std::filesystem::path& d
             send_item(static_cast<std::int64_t>(queue.front().cell), queue.front().realisation,
                       worker);
             queue.pop_front();
-            ++in_flight;
+            ++running;
         }
+    }
+};
+
+// Rank 0: the rounds (RoundPlan), each realisation to the next worker that asks, until every
+// worker is told to stop.
+StudyOutcome hand_out(const ResolvedStudy& study, const std::filesystem::path& dir,
+                      const RunOptions& options, const ProgressFn& progress, int size) {
+    StudyOutcome out;
+    std::int64_t found = 0;
+    RoundPlan plan = study_plan(study, dir, options.shard, options.shards, &found);
+    const std::vector<WorkItem> first = plan.start();
+    Workers w{{first.begin(), first.end()}, {}, 0, size - 1};
+    out.already = found;
+    Progress p{0, static_cast<std::int64_t>(w.queue.size()), 0, 1, plan.most_rounds()};
+    if (progress)
+        progress(p);
+    std::string error; // a worker's write failure, or a quantity the records do not have
+    while (w.active > 0) {
+        std::int64_t message[4];
+        MPI_Status status;
+        MPI_Recv(message, 4, MPI_INT64_T, MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &status);
+        if (status.MPI_TAG == tag_error) {
+            --w.running;
+            error = "a worker could not write its record (rank " +
+                    std::to_string(status.MPI_SOURCE) + "): see its message";
+        } else if (message[0] != 0) {
+            --w.running;
+            ++p.done;
+            p.failed += message[0] == 2;
+            out.busy_seconds += 1e-3 * static_cast<double>(message[1]);
+            try {
+                if (error.empty() && options.shards == 1)
+                    for (const WorkItem& next :
+                         plan.recorded({static_cast<std::size_t>(message[2]), message[3]}))
+                        w.queue.push_back(next);
+            } catch (const StudyError& e) {
+                error = e.what();
+            }
+            p.total = p.done + w.running + static_cast<std::int64_t>(w.queue.size());
+            p.round = plan.current_round();
+            if (progress)
+                progress(p);
+        }
+        w.idle.push_back(status.MPI_SOURCE);
+        w.reply(!error.empty());
     }
     out.realisations = plan.realisations();
     out.ran = p.done;

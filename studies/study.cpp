@@ -419,6 +419,18 @@ std::string default_label(const std::string& key, const toml::node& node) {
     return out;
 }
 
+// sweep.labels: a name per value.
+std::vector<std::string> sweep_labels(const toml::node& node, std::size_t values, const Reader& r) {
+    const toml::array* l = node.as_array();
+    if (!l || l->size() != values)
+        r.fail(node, "sweep.labels",
+               "an array of " + std::to_string(values) + " names, one per value");
+    std::vector<std::string> out;
+    for (const toml::node& label : *l)
+        out.push_back(r.name(label, "sweep.labels[]"));
+    return out;
+}
+
 SweepEntry parse_sweep(const toml::node& node, const Reader& r,
                        const std::vector<config::Key>& keys) {
     const toml::table* t = node.as_table();
@@ -458,21 +470,13 @@ SweepEntry parse_sweep(const toml::node& node, const Reader& r,
         e.values.push_back(value_text(v));
         e.labels.push_back(default_label(e.key, v));
     }
-    if (labels) {
-        const toml::array* l = labels->as_array();
-        if (!l || l->size() != a->size())
-            r.fail(*labels, "sweep.labels",
-                   "an array of " + std::to_string(a->size()) + " names, one per value");
-        for (std::size_t k = 0; k < l->size(); ++k)
-            e.labels[k] = r.name(*l->get(k), "sweep.labels[]");
-    }
+    if (labels)
+        e.labels = sweep_labels(*labels, a->size(), r);
     for (std::size_t k = 0; k < e.labels.size(); ++k)
         for (std::size_t j = 0; j < k; ++j)
             if (e.labels[j] == e.labels[k])
                 r.fail(*a->get(k), "sweep.values[]",
-                       "values whose labels differ ("
-                       " + e.labels[k] + "
-                       " is value " +
+                       "values whose labels differ (\"" + e.labels[k] + "\" is value " +
                            std::to_string(j + 1) + "'s too): give sweep.labels");
     return e;
 }
@@ -722,6 +726,35 @@ ResolvedStudy load_study_text(const std::string& text, const std::string& source
     return out;
 }
 
+namespace {
+
+// A [[cell]] of a definition; a companion (cross_check_of) follows a cell of its case and parent
+// variant, and the definition's cross-check names it.
+Cell read_cell(const toml::node& node, const StudyDefinition& d, const std::vector<Cell>& earlier,
+               const Reader& r) {
+    const toml::table* t = node.as_table();
+    if (!t || !t->contains("case") || !t->contains("variant") || !t->contains("config"))
+        r.fail(node, "cell", "[[cell]] tables with case, variant and config");
+    Cell c{r.name(*t->get("case"), "cell.case"), r.name(*t->get("variant"), "cell.variant"),
+           r.text(*t->get("config"), "cell.config"), ""};
+    if (const toml::node* parent = t->get("cross_check_of")) {
+        c.cross_check_of = r.name(*parent, "cell.cross_check_of");
+        const bool consistent =
+            d.cross_check && c.variant == c.cross_check_of + "_" + d.cross_check->name &&
+            std::any_of(earlier.begin(), earlier.end(), [&](const Cell& p) {
+                return p.case_name == c.case_name && p.variant == c.cross_check_of &&
+                       p.cross_check_of.empty();
+            });
+        if (!consistent)
+            r.fail(*parent, "cell.cross_check_of",
+                   "the variant of an earlier cell of the case, with [study.cross_check] naming "
+                   "the companion");
+    }
+    return c;
+}
+
+} // namespace
+
 ResolvedStudy read_definition(const std::string& text, const std::string& source) {
     const toml::table root = parse_toml(text, source);
     ResolvedStudy out;
@@ -731,30 +764,8 @@ ResolvedStudy read_definition(const std::string& text, const std::string& source
     const toml::array* cells = root["cell"].as_array();
     if (!cells || cells->empty())
         throw StudyError(source + ": no [[cell]] entries: not a study folder's definition");
-    for (const toml::node& node : *cells) {
-        const toml::table* t = node.as_table();
-        if (!t || !t->contains("case") || !t->contains("variant") || !t->contains("config"))
-            r.fail(node, "cell", "[[cell]] tables with case, variant and config");
-        Cell c{r.name(*t->get("case"), "cell.case"), r.name(*t->get("variant"), "cell.variant"),
-               r.text(*t->get("config"), "cell.config"), ""};
-        if (const toml::node* parent = t->get("cross_check_of")) {
-            c.cross_check_of = r.name(*parent, "cell.cross_check_of");
-            // a companion follows a cell of its case and parent variant, and the cross-check
-            // names it
-            const bool consistent =
-                out.definition.cross_check &&
-                c.variant == c.cross_check_of + "_" + out.definition.cross_check->name &&
-                std::any_of(out.cells.begin(), out.cells.end(), [&](const Cell& p) {
-                    return p.case_name == c.case_name && p.variant == c.cross_check_of &&
-                           p.cross_check_of.empty();
-                });
-            if (!consistent)
-                r.fail(*parent, "cell.cross_check_of",
-                       "the variant of an earlier cell of the case, with [study.cross_check] "
-                       "naming the companion");
-        }
-        out.cells.push_back(std::move(c));
-    }
+    for (const toml::node& node : *cells)
+        out.cells.push_back(read_cell(node, out.definition, out.cells, r));
     for (const Cell& c : out.cells) {
         if (std::none_of(out.definition.cases.begin(), out.definition.cases.end(),
                          [&](const CaseEntry& e) { return e.name == c.case_name; }))

@@ -334,7 +334,10 @@ TEST(StudySweep, BadSweepsNameTheFileLineKeyValueAndWhatIsAccepted) {
     m = sweep("key = \"interface.strength\"\nvalues = [1.0, 2.0]\nlabels = [\"a\", \"A\"]\n");
     EXPECT_NE(m.find("sweep.labels[] = \"A\""), std::string::npos) << m;
     m = sweep("key = \"interface.strength\"\nvalues = [2.0, 2.0]\n");
-    EXPECT_NE(m.find("give sweep.labels"), std::string::npos) << m;
+    EXPECT_NE(m.find("sweep.values[] = 2.0: expected values whose labels differ "
+                     "(\"strength_2p0\" is value 1's too): give sweep.labels"),
+              std::string::npos)
+        << m;
     m = sweep("key = \"packing.seed\"\nvalues = [1, 2]\n");
     EXPECT_NE(m.find("derive from study.seed"), std::string::npos) << m;
     m = sweep("key = \"interface.strength\"\nvalues = [1.0]\n"
