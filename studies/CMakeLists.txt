@@ -2,7 +2,7 @@
 # and MPI ranks.
 find_package(Threads REQUIRED)
 add_library(cdem_study study.cpp precision.cpp runner.cpp mpi_runner.cpp analysis.cpp
-  stats_output.cpp quantities.cpp)
+  cross_check.cpp stats_output.cpp quantities.cpp)
 target_include_directories(cdem_study PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cdem_study PUBLIC cdem_config cdem_io cdem_stats Threads::Threads
   PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)

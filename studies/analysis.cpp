@@ -2,6 +2,7 @@
 
 #include "core/seeds.hpp"
 #include "quantities.hpp"
+#include "study.hpp"
 #include "stats/damage_map.hpp"
 
 #include <algorithm>
@@ -216,6 +217,7 @@ CellStats cell_stats(const io::StudyCellData& c, const AnalysisOptions& o) {
     CellStats s;
     s.case_name = c.case_name;
     s.variant = c.variant;
+    s.cross_check_of = c.cross_check_of;
     s.realisations = c.realisations;
     const std::string cell = c.case_name + '/' + c.variant;
     for (const std::string& st : c.texts.at("status")) {
@@ -276,12 +278,14 @@ std::vector<std::size_t> paired_rows(const io::StudyCellData& a, const io::Study
 }
 
 // Pairs of cells compared: the same variant in two cases (arrangements), and two variants of
-// one case; in cell order.
+// one case; in cell order. A cross-check's companions are compared with their parents only
+// (cross_checks).
 std::vector<std::pair<std::size_t, std::size_t>> compared_pairs(const std::vector<CellStats>& c) {
     std::vector<std::pair<std::size_t, std::size_t>> pairs;
     for (std::size_t i = 0; i < c.size(); ++i)
         for (std::size_t j = i + 1; j < c.size(); ++j)
-            if ((c[i].variant == c[j].variant) != (c[i].case_name == c[j].case_name))
+            if ((c[i].variant == c[j].variant) != (c[i].case_name == c[j].case_name) &&
+                c[i].cross_check_of.empty() && c[j].cross_check_of.empty())
                 pairs.emplace_back(i, j);
     return pairs;
 }
@@ -356,14 +360,18 @@ ProportionComparison compare_proportion(const io::StudyCellData& ca, const io::S
 // The cells' grid of cases × variants, when every case has every variant (≥ 2 of each).
 bool full_grid(const std::vector<CellStats>& cells, std::vector<std::string>& cases,
                std::vector<std::string>& variants) {
+    std::size_t grid_cells = 0;
     for (const CellStats& c : cells) {
+        if (!c.cross_check_of.empty())
+            continue;
+        ++grid_cells;
         if (std::find(cases.begin(), cases.end(), c.case_name) == cases.end())
             cases.push_back(c.case_name);
         if (std::find(variants.begin(), variants.end(), c.variant) == variants.end())
             variants.push_back(c.variant);
     }
     return cases.size() >= 2 && variants.size() >= 2 &&
-           cells.size() == cases.size() * variants.size();
+           grid_cells == cases.size() * variants.size();
 }
 
 std::size_t cell_index(const std::vector<CellStats>& cells, const std::string& case_name,
@@ -450,6 +458,29 @@ std::optional<TwoFactor> two_factor(const io::StudyData& data, const StudyStats&
     return t;
 }
 
+std::optional<PrecisionSummary> precision_summary(const io::StudyData& data) {
+    const std::string text = data.provenance_value("study_definition");
+    if (text.empty())
+        return std::nullopt;
+    const StudyDefinition definition =
+        read_definition(text, data.file.string() + " (/provenance study_definition)").definition;
+    const std::optional<PrecisionTarget>& target = definition.precision;
+    if (!target)
+        return std::nullopt;
+    PrecisionSummary p;
+    p.quantities = target->quantities;
+    p.relative_half_width = target->relative_half_width;
+    p.proportion_half_width = target->proportion_half_width;
+    p.level = target->level;
+    p.round = target->round;
+    p.max_realisations = target->max_realisations;
+    p.first_round = definition.realisations;
+    for (const io::StudyCellData& c : data.cells)
+        if (c.precision)
+            p.cells.push_back({c.case_name, c.variant, c.realisations, *c.precision});
+    return p;
+}
+
 } // namespace
 
 std::vector<std::string> compared_quantities() {
@@ -482,6 +513,8 @@ StudyStats analyse(const io::StudyData& data, const AnalysisOptions& options,
                 ca, cb, s.cells[i].proportions[p], s.cells[j].proportions[p], table[p], i, j));
     }
     s.two_factor = two_factor(data, s);
+    s.cross_checks = cross_checks(data, options.level);
+    s.precision = precision_summary(data);
     return s;
 }
 

@@ -28,9 +28,15 @@
 // - the two-factor view of a study whose cells form a grid of cases × variants (arrangement ×
 //   interface): in each case, whether the variants switch the first mechanism, and whether the
 //   variants' paired effect on each compared quantity differs between the cases (Kruskal–Wallis
-//   on the per-realisation differences).
+//   on the per-realisation differences);
+// - a cross-check's companion cells against their parents, realisation by realisation: the
+//   ratio of the loads and stresses, the difference of the fractions and angles, the agreement
+//   of the first mechanism and of the main dissipation, the distance between the initiation
+//   sites; companions are left out of the comparisons and of the two-factor grid;
+// - a study sized by a precision target: what each cell's rounds reached.
 #pragma once
 
+#include "io/study_file.hpp"
 #include "io/study_reader.hpp"
 #include "stats/bootstrap.hpp"
 #include "stats/circular.hpp"
@@ -90,6 +96,7 @@ struct OutcomeStats {
 
 struct CellStats {
     std::string case_name, variant;
+    std::string cross_check_of; // a cross-check's companion: its parent's variant; else empty
     std::size_t realisations = 0, ran = 0;
     std::map<std::string, std::int64_t> statuses;
     std::vector<QuantityStats> quantities;
@@ -151,6 +158,47 @@ struct TwoFactor {
     std::vector<Interaction> interactions; // paired designs only
 };
 
+// A cross-check's companion cell against its parent, realisation by realisation (the same
+// packing and fibre layout run with the companion's settings, e.g. the explicit solver at a
+// slow loading rate against the quasi-static one).
+struct PairedQuantity {
+    std::string quantity;
+    std::vector<double> reference, check; // the pairs where both have a value
+    // the mean of check / reference (ratio) or of check − reference (difference) with its
+    // Student-t interval (n ≥ 2)
+    bool ratio = false;
+    double mean = 0.0, low = 0.0, high = 0.0;
+};
+struct PairedAgreement {
+    std::string column; // a text column: first_mechanism, main_dissipation
+    std::int64_t agree = 0, n = 0;
+    stats::Interval ci; // Wilson
+};
+struct CrossCheckCell {
+    std::string case_name, variant, companion, name;
+    std::string solver, companion_solver;         // loading.solver of each
+    double duration = 0.0, companion_duration = 0.0; // loading.duration [transit times]
+    std::size_t pairs = 0;                        // realisations both ran
+    std::vector<PairedQuantity> quantities;
+    std::vector<PairedAgreement> agreements;
+    // distance between the two runs' initiation sites [m], per pair
+    std::vector<double> site_distance;
+};
+
+// A study sized by a precision target: the target, and per cell what its rounds reached (the
+// runner's record in study.h5).
+struct PrecisionCell {
+    std::string case_name, variant;
+    std::size_t realisations = 0;
+    io::CellPrecision outcome;
+};
+struct PrecisionSummary {
+    std::vector<std::string> quantities;
+    double relative_half_width = 0.0, proportion_half_width = 0.0, level = 0.0;
+    std::int64_t first_round = 0, round = 0, max_realisations = 0;
+    std::vector<PrecisionCell> cells;
+};
+
 struct StudyStats {
     std::string study_name, study_hash;
     AnalysisOptions options;
@@ -158,7 +206,12 @@ struct StudyStats {
     std::vector<QuantityComparison> comparisons;
     std::vector<ProportionComparison> proportion_comparisons;
     std::optional<TwoFactor> two_factor;
+    std::vector<CrossCheckCell> cross_checks;
+    std::optional<PrecisionSummary> precision;
 };
+
+// The cross-checks of a study (analysis.cpp calls it; also used alone by tests).
+std::vector<CrossCheckCell> cross_checks(const io::StudyData& data, double level);
 
 // The quantities compared between cells and followed for convergence (studies/quantities.hpp).
 std::vector<std::string> compared_quantities();

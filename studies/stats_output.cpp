@@ -100,7 +100,8 @@ Json cell_json(const CellStats& c) {
     Json o{{"case", c.case_name},
            {"variant", c.variant},
            {"n", c.ran},
-           {"realisations", c.realisations}};
+           {"realisations", c.realisations},
+           {"cross_check_of", c.cross_check_of.empty() ? Json(nullptr) : Json(c.cross_check_of)}};
     Json statuses = Json::object();
     for (const auto& [st, n] : c.statuses)
         statuses[st] = n;
@@ -247,6 +248,73 @@ Json two_factor_json(const StudyStats& s, const TwoFactor& t) {
             {"interactions", interactions}};
 }
 
+Json cross_check_json(const CrossCheckCell& x) {
+    Json quantities = Json::object();
+    for (const PairedQuantity& q : x.quantities) {
+        Json reference = Json::array(), check = Json::array();
+        for (std::size_t k = 0; k < q.reference.size(); ++k) {
+            reference.push_back(number(q.reference[k]));
+            check.push_back(number(q.check[k]));
+        }
+        quantities[q.quantity] = {{"relation", q.ratio ? "ratio" : "difference"},
+                                  {"n", q.reference.size()},
+                                  {"mean", number(q.mean)},
+                                  {"ci", pair(q.low, q.high)},
+                                  {"reference", reference},
+                                  {"check", check}};
+    }
+    Json agreements = Json::object();
+    for (const PairedAgreement& a : x.agreements)
+        agreements[a.column] = {{"agree", a.agree},
+                                {"n", a.n},
+                                {"fraction", number(fraction(a.agree, a.n))},
+                                {"ci", pair(a.ci.low, a.ci.high)}};
+    Json sites = Json::array();
+    for (const double d : x.site_distance)
+        sites.push_back(number(d));
+    return {{"case", x.case_name},
+            {"variant", x.variant},
+            {"companion", x.companion},
+            {"name", x.name},
+            {"solver", x.solver},
+            {"duration", number(x.duration)},
+            {"companion_solver", x.companion_solver},
+            {"companion_duration", number(x.companion_duration)},
+            {"pairs", x.pairs},
+            {"quantities", quantities},
+            {"agreements", agreements},
+            {"site_distance", sites}};
+}
+
+Json precision_json(const PrecisionSummary& p) {
+    Json cells = Json::array();
+    for (const PrecisionCell& c : p.cells) {
+        Json quantities = Json::array();
+        const io::CellPrecision& o = c.outcome;
+        for (std::size_t k = 0; k < o.quantities.size(); ++k)
+            quantities.push_back({{"quantity", o.quantities[k]},
+                                  {"n", o.n[k]},
+                                  {"estimate", number(o.estimate[k])},
+                                  {"half_width", number(o.half_width[k])},
+                                  {"target", number(o.target[k])},
+                                  {"reached", o.reached[k] != 0}});
+        cells.push_back({{"case", c.case_name},
+                         {"variant", c.variant},
+                         {"realisations", c.realisations},
+                         {"stopped", o.stopped},
+                         {"rounds", o.rounds},
+                         {"quantities", quantities}});
+    }
+    return {{"quantities", p.quantities},
+            {"relative_half_width", p.relative_half_width},
+            {"proportion_half_width", p.proportion_half_width},
+            {"level", p.level},
+            {"first_round", p.first_round},
+            {"round", p.round},
+            {"max_realisations", p.max_realisations},
+            {"cells", cells}};
+}
+
 // What the columns and proportions mean (studies/quantities.hpp): the report's labels, units
 // and glossary.
 Json glossary_json() {
@@ -299,6 +367,15 @@ std::string to_json(const StudyStats& s) {
         proportions.push_back(proportion_comparison_json(s, q));
     o["proportion_comparisons"] = proportions;
     o["two_factor"] = s.two_factor ? two_factor_json(s, *s.two_factor) : Json(nullptr);
+    if (s.cross_checks.empty()) {
+        o["cross_check"] = nullptr;
+    } else {
+        Json cells = Json::array();
+        for (const CrossCheckCell& x : s.cross_checks)
+            cells.push_back(cross_check_json(x));
+        o["cross_check"] = {{"cells", cells}};
+    }
+    o["precision"] = s.precision ? precision_json(*s.precision) : Json(nullptr);
     return o.dump(1) + "\n";
 }
 
@@ -476,6 +553,36 @@ void two_factor_text(std::ostringstream& o, const StudyStats& s) {
           << general(it.kruskal.p_value) << "\n";
 }
 
+void cross_check_text(std::ostringstream& o, const StudyStats& s) {
+    for (const CrossCheckCell& x : s.cross_checks) {
+        o << "\ncross-check " << x.case_name << "/" << x.companion << " (" << x.companion_solver
+          << ", " << general(x.companion_duration) << " T) against " << x.case_name << "/"
+          << x.variant << " (" << x.solver << "), " << x.pairs << " pairs:\n";
+        for (const PairedQuantity& q : x.quantities)
+            o << "  " << padded(q.quantity, 31) << (q.ratio ? "ratio " : "difference ")
+              << general(q.mean) << " [" << general(q.low) << ", " << general(q.high) << "] (n "
+              << q.reference.size() << ")\n";
+        for (const PairedAgreement& a : x.agreements)
+            o << "  " << padded(a.column, 31) << "agrees " << a.agree << "/" << a.n << " ["
+              << fixed(a.ci.low, 2) << ", " << fixed(a.ci.high, 2) << "]\n";
+    }
+}
+
+void precision_text(std::ostringstream& o, const StudyStats& s) {
+    if (!s.precision)
+        return;
+    o << "\nprecision targets (rounds of " << s.precision->round << " up to "
+      << s.precision->max_realisations << " per cell):\n";
+    for (const PrecisionCell& c : s.precision->cells) {
+        o << "  " << padded(c.case_name + "/" + c.variant, 30) << c.realisations
+          << " realisations, " << c.outcome.stopped << ":";
+        for (std::size_t k = 0; k < c.outcome.quantities.size(); ++k)
+            o << " " << c.outcome.quantities[k] << " +-" << general(c.outcome.half_width[k])
+              << (c.outcome.reached[k] ? " (reached)" : " (not reached)");
+        o << "\n";
+    }
+}
+
 } // namespace
 
 std::string to_text(const StudyStats& s) {
@@ -488,6 +595,8 @@ std::string to_text(const StudyStats& s) {
         cell_text(o, c);
     comparisons_text(o, s);
     two_factor_text(o, s);
+    cross_check_text(o, s);
+    precision_text(o, s);
     return o.str();
 }
 
