@@ -27,6 +27,7 @@
 // contact list holds crack faces.
 #include "config/load.hpp"
 #include "core/contact.hpp"
+#include "core/fracture.hpp"
 #include "core/interface.hpp"
 #include "core/lanes.hpp"
 #include "core/rdef.hpp"
@@ -62,24 +63,6 @@ struct Fixture {
     std::vector<std::uint8_t> eligible; // free matrix disks, as run_to_failure sets them
 };
 
-// run_to_failure's interface law in beam units (core/fracture.cpp, interface_law_in_beam_units):
-// σ_c and G_c scaled by λ = E_μ/E_int.
-cdem::InterfaceLaw interface_law(const cdem::RunSettings& s, const cdem::Bonds& b) {
-    const double em = s.matrix.youngs_modulus, ef = s.fibre.youngs_modulus;
-    double micro = 0.0;
-    for (std::size_t k = 0; k < b.size(); ++k)
-        if (b.family[k] == cdem::BondFamily::interface) {
-            micro = b.beam.modulus[k];
-            break;
-        }
-    const double lambda = micro / (2.0 * em * ef / (em + ef));
-    const auto softening = cdem::softening_from_name(s.interface.softening);
-    if (!softening)
-        throw std::invalid_argument("interface.softening: " + s.interface.softening);
-    return {s.interface.strength * lambda, s.interface.fracture_energy * lambda,
-            s.interface.mode_mixity, *softening, s.interface.break_damage};
-}
-
 // The model as run_to_failure builds it for a tension case, loaded and (optionally) cracked.
 std::unique_ptr<Fixture> build_fixture(bool cracked) {
     auto f = std::make_unique<Fixture>();
@@ -102,7 +85,7 @@ std::unique_ptr<Fixture> build_fixture(bool cracked) {
     m.dt =
         std::min(m.dt, cdem::stable_contact_time_step(p, m.contact.law, s.solver.time_step_safety));
     m.interface.enabled = true;
-    m.interface.law = interface_law(s, m.bonds);
+    m.interface.law = cdem::interface_law_in_beam_units(s);
     cdem::validate_interface_law(m.interface.law, m.bonds);
     f->eligible.resize(p.size());
     for (std::size_t k = 0; k < p.size(); ++k)

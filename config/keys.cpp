@@ -404,6 +404,15 @@ std::vector<Key> declare_keys(RunSettings& s) {
                "an interface bond breaks when its damage reaches this; delta_f is set so that "
                "the work to the break is G_c",
                open_closed(0.0, 1.0)),
+        choice("interface.beam", &s.interface.beam, "series",
+               "the beam of a fibre-matrix bond: series, the beam equivalent to a matrix and a "
+               "fibre half-beam in series (each with its phase's E_mu and r_mu; exact axially "
+               "and under a pure moment or end shear); harmonic, E = 2 E_m E_f/(E_m + E_f) of "
+               "the beam moduli on the matrix's r_mu, 1.7x stiffer axially and 3.2x in bending "
+               "for alumina/aluminium. series is the default: it keeps the fibre arrays' modulus "
+               "within the Hashin-Shtrikman bounds, which harmonic exceeds (README). sigma_c and "
+               "G_c act on the same interface area under both",
+               {"series", "harmonic"}),
         // [contact] ------------------------------------------------------------------------
         number("contact.stiffness_ratio", &s.contact.stiffness_ratio, 1.0, "1",
                "normal contact stiffness k_n over the mean axial beam stiffness E S/L0 (MODEL.md "

@@ -84,6 +84,51 @@ std::vector<Pair> close_pairs(const Particles& p, double max_gap) {
     return pairs;
 }
 
+std::optional<InterfaceBeam> interface_beam_from_name(std::string_view name) {
+    if (name == "series")
+        return InterfaceBeam::series;
+    if (name == "harmonic")
+        return InterfaceBeam::harmonic;
+    return std::nullopt;
+}
+
+const char* interface_beam_name(InterfaceBeam rule) {
+    return rule == InterfaceBeam::series ? "series" : "harmonic";
+}
+
+namespace {
+// E r̃² and E r̃⁴: what S and I are, over π R̄² and π R̄⁴/4, times E.
+double axial_rigidity(const BeamMaterial& m) {
+    return m.modulus * m.radius_ratio * m.radius_ratio;
+}
+double bending_rigidity(const BeamMaterial& m) {
+    const double r2 = m.radius_ratio * m.radius_ratio;
+    return m.modulus * r2 * r2;
+}
+} // namespace
+
+BeamMaterial series_interface(const BeamMaterial& matrix, const BeamMaterial& fibre) {
+    const double axial = harmonic_mean(axial_rigidity(matrix), axial_rigidity(fibre));
+    const double bending = harmonic_mean(bending_rigidity(matrix), bending_rigidity(fibre));
+    const double r2 = bending / axial;
+    return {axial / r2, std::sqrt(r2)};
+}
+
+BeamMaterial interface_material(InterfaceBeam rule, const BeamMaterial& matrix,
+                                const BeamMaterial& fibre) {
+    return rule == InterfaceBeam::series ? series_interface(matrix, fibre)
+                                         : harmonic_interface(matrix, fibre);
+}
+
+double interface_area_per_section(const BeamMaterial& matrix, const BeamMaterial& fibre,
+                                  const BeamMaterial& interface, double matrix_youngs_modulus,
+                                  double fibre_youngs_modulus) {
+    // A_b and S both over π R̄²: H(E_μm r̃_m², E_μf r̃_f²)/H(E_m, E_f) and r̃².
+    const double area = harmonic_mean(axial_rigidity(matrix), axial_rigidity(fibre)) /
+                        harmonic_mean(matrix_youngs_modulus, fibre_youngs_modulus);
+    return area / (interface.radius_ratio * interface.radius_ratio);
+}
+
 void add_beams(const Particles& p, const std::vector<Pair>& pairs, const FamilyMaterials& materials,
                Bonds& bonds) {
     for (const auto& [i, j] : pairs) {

@@ -104,20 +104,14 @@ void add_contact_stresses(ParticleStresses& s, const Particles& p, const Contact
 } // namespace
 
 // MODEL.md §7's interface in beam units (fracture.hpp). The law compares the beam's axial stress
-// N/S with σ_c and books energy per beam section S; a bond of macro stiffness E_int over a
-// tributary area A_b and length L0 has E_μ S = E_int A_b, so tractions and energies per unit area
-// scale by λ = E_μ/E_int, with E_int = 2 E_m E_f/(E_m + E_f) of the macro moduli (two half-beams in
-// series) and E_μ that of the interface beams.
-InterfaceLaw interface_law_in_beam_units(const RunSettings& s, const Bonds& b) {
-    const double em = s.matrix.youngs_modulus, ef = s.fibre.youngs_modulus;
-    const double macro = 2.0 * em * ef / (em + ef);
-    double micro = 0.0;
-    for (std::size_t k = 0; k < b.size(); ++k)
-        if (b.family[k] == BondFamily::interface) {
-            micro = b.beam.modulus[k];
-            break;
-        }
-    const double lambda = micro / macro;
+// N/S with its strength and books energy per beam section S; σ_c and G_c are per unit interface
+// area, and a bond stands for the area A_b = λ S (interface_area_per_section, the same under
+// either interface.beam rule), so both scale by λ.
+InterfaceLaw interface_law_in_beam_units(const RunSettings& s) {
+    const FamilyMaterials beams = family_materials(s);
+    const double lambda =
+        interface_area_per_section(beams.matrix, beams.fibre, beams.interface,
+                                   s.matrix.youngs_modulus, s.fibre.youngs_modulus);
     const auto softening = softening_from_name(s.interface.softening);
     if (!softening)
         throw std::invalid_argument("interface.softening = \"" + s.interface.softening +
@@ -317,7 +311,7 @@ FractureResult run_to_failure(const RunSettings& s, Specimen specimen, const Pro
                                            [](BondFamily f) { return f == BondFamily::interface; });
     if (has_interface) {
         m.interface.enabled = true;
-        m.interface.law = interface_law_in_beam_units(s, m.bonds);
+        m.interface.law = interface_law_in_beam_units(s);
         validate_interface_law(m.interface.law, m.bonds);
     }
     std::int64_t interface_bonds = 0;

@@ -137,10 +137,11 @@ FractureResult run_to_failure(const RunSettings& s, Specimen specimen,
                               const Progress& progress = {});
 
 // Shared by the explicit and the quasi-static runs (core/quasi_static.cpp):
-// MODEL.md §7's interface law in beam units: tractions and energies per unit area scaled by
-// λ = E_μ/E_int, E_int = 2 E_m E_f/(E_m + E_f) of the macro moduli and E_μ that of the interface
-// beams (throws std::invalid_argument for an unknown interface.softening).
-InterfaceLaw interface_law_in_beam_units(const RunSettings& s, const Bonds& b);
+// MODEL.md §7's interface law in beam units: σ_c and G_c, per unit interface area, scaled by
+// λ = A_b/S (interface_area_per_section of family_materials(s) and the macro moduli), so that an
+// interface bond breaks under σ_c A_b and takes up G_c A_b under either interface.beam rule
+// (throws std::invalid_argument for an unknown interface.softening or interface.beam).
+InterfaceLaw interface_law_in_beam_units(const RunSettings& s);
 // The crack pattern of the final state `m` (out.failure_steps and out.events filled) and the main
 // crack's scalars in out.report.
 void describe_cracks(FractureResult& out, const RunSettings& s, const Model& m, LoadCase kind,

@@ -975,7 +975,7 @@ FractureResult run_quasi_static(const RunSettings& s, Specimen specimen, const P
     InterfaceLaw law{};
     std::vector<SawTooth> teeth(b.size());
     if (!interface.empty()) {
-        law = interface_law_in_beam_units(s, b);
+        law = interface_law_in_beam_units(s);
         validate_interface_law(law, b);
         double curve_k0 = not_yet;
         SawTooth last{{}, {}, 0.0};

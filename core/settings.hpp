@@ -116,6 +116,7 @@ struct InterfaceSettings {
     double mode_mixity;     // β of δ_eq = √(δ_n² + β² δ_t²)
     std::string softening;  // "exponential" or "bilinear"
     double break_damage;    // the bond breaks at D ≥ this
+    std::string beam;       // "series" or "harmonic": the interface bonds' beam (core/bonding.hpp)
 };
 
 // Contact between unbonded disks (MODEL.md §4).

@@ -137,7 +137,11 @@ std::vector<Pair> choose_bonds(Particles& p, const BondingSettings& s, BondingRe
 FamilyMaterials family_materials(const RunSettings& s) {
     const BeamMaterial matrix{s.matrix.beam_modulus, s.matrix.beam_radius_ratio};
     const BeamMaterial fibre{s.fibre.beam_modulus, s.fibre.beam_radius_ratio};
-    return {matrix, fibre, default_interface(matrix, fibre)};
+    const auto rule = interface_beam_from_name(s.interface.beam);
+    if (!rule)
+        throw std::invalid_argument("interface.beam = \"" + s.interface.beam +
+                                    "\": accepted series, harmonic");
+    return {matrix, fibre, interface_material(*rule, matrix, fibre)};
 }
 
 void set_phase_densities(Particles& p, const RunSettings& s) {

@@ -68,8 +68,8 @@ Specimen specimen_from_disks(Particles disks, const Box& box, const std::vector<
 
 SpecimenQuality specimen_quality(const Specimen& specimen);
 
-// The beam material of each family from [matrix] and [fibre], the interface by MODEL.md §7's
-// default (default_interface).
+// The beam material of each family from [matrix] and [fibre], the interface's by the rule
+// interface.beam (interface_material; throws std::invalid_argument for an unknown name).
 FamilyMaterials family_materials(const RunSettings& s);
 // m = ρ π R² e and J = ½ m R² with each disk's phase density (MODEL.md §1).
 void set_phase_densities(Particles& p, const RunSettings& s);

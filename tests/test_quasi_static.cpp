@@ -191,7 +191,7 @@ TEST(QuasiStaticSawTooth, OneInterfaceBondDissipatesFractureEnergyTimesSection) 
     const auto specimen = cdem::specimen_from_disks(p, box, {{0, 1}}, s);
     ASSERT_EQ(specimen.bonds.family[0], cdem::BondFamily::interface);
     const auto result = cdem::run_quasi_static(s, specimen);
-    const auto law = cdem::interface_law_in_beam_units(s, specimen.bonds);
+    const auto law = cdem::interface_law_in_beam_units(s);
     const double section = specimen.bonds.beam.area[0];
     std::cout << "debonding " << result.report.interface_energy << " J, G_c S "
               << law.fracture_energy * section << " J, status " << result.report.status << "\n";
