@@ -321,11 +321,8 @@ QuantityComparison compare_quantity(const io::StudyCellData& ca, const io::Study
         bool pair = false;
         for (std::size_t k = 0; k < x.size(); ++k)
             pair = pair || (!std::isnan(x[k]) && !std::isnan(y[k]));
-        if (pair) {
-            const stats::Wilcoxon w = stats::wilcoxon_signed_rank(x, y);
-            if (w.n > 0)
-                q.wilcoxon = w;
-        }
+        if (pair) // all differences zero: n = 0, p = 1 (no evidence of a difference)
+            q.wilcoxon = stats::wilcoxon_signed_rank(x, y);
     }
     return q;
 }

@@ -294,6 +294,7 @@ def check_values(cdem, toml, work):
                     stats.binomtest(only_a, only_a + only_b, 0.5).pvalue
                 close("McNemar p", c["paired"]["mcnemar_p"], float(ref), 1e-12)
         check_two_factor(out, f)
+        check_cross_check(out, f)
     check_level(cdem, folder, out)
     print("values: the statistics agree with SciPy/NumPy")
 
@@ -314,8 +315,9 @@ def proportion_events(t, ran, g):
 def check_two_factor(out, f):
     """The grid's mechanism switches and the interactions against scipy.stats.kruskal."""
     tf = out["two_factor"]
-    cases = sorted({c["case"] for c in out["cases"]})
-    variants = sorted({c["variant"] for c in out["cases"]})
+    grid = [c for c in out["cases"] if not c["cross_check_of"]]
+    cases = sorted({c["case"] for c in grid})
+    variants = sorted({c["variant"] for c in grid})
     if len(cases) < 2 or len(variants) < 2:
         if tf is not None:
             fail("a two-factor view without a grid of cases and variants")
@@ -351,6 +353,63 @@ def check_two_factor(out, f):
         print(f"interaction {it['quantity']}")
         close("  Kruskal-Wallis H", it["kruskal"]["H"], float(ref.statistic), 1e-12, 1e-14)
         close("  Kruskal-Wallis p", it["kruskal"]["p"], float(ref.pvalue), 1e-9, 1e-15)
+
+
+def check_cross_check(out, f):
+    """Each companion against its parent, pair by pair: the ratios and differences with their
+    t-intervals (scipy.stats.t.interval), the agreements with Wilson's (binomtest)."""
+    companions = [c for c in out["cases"] if c["cross_check_of"]]
+    if not companions:
+        if out["cross_check"] is not None:
+            fail("a cross-check section without companion cells")
+        return
+    cells = {(x["case"], x["companion"]): x for x in out["cross_check"]["cells"]}
+    for c in companions:
+        x = cells[(c["case"], c["variant"])]
+        if x["variant"] != c["cross_check_of"]:
+            fail(f"{c['case']}/{c['variant']}: parent {x['variant']}, the cell says "
+                 f"{c['cross_check_of']}")
+        tp, rp = table(f, c["case"], x["variant"])
+        tc, rc = table(f, c["case"], c["variant"])
+        n = len(rc)
+        rows = np.flatnonzero(rp[:n] & rc &
+                              (tp["packing_seed"][()][:n] == tc["packing_seed"][()]))
+        if x["pairs"] != len(rows):
+            fail(f"{c['case']}/{c['variant']}: {x['pairs']} pairs, the tables {len(rows)}")
+        print(f"cross-check {c['case']}/{c['variant']}: {len(rows)} pairs")
+        for name, q in x["quantities"].items():
+            a, b = tp[name][()][rows], tc[name][()][rows]
+            keep = np.isfinite(a) & np.isfinite(b)
+            if q["relation"] == "ratio":
+                keep &= a != 0
+                r = b[keep] / a[keep]
+            else:
+                r = b[keep] - a[keep]
+            if q["n"] != len(r):
+                fail(f"{name}: {q['n']} pairs, {len(r)} here")
+            if len(r) == 0:
+                continue
+            close(f"  {name} {q['relation']} mean", q["mean"], float(np.mean(r)), 1e-13, 1e-15)
+            if len(r) >= 2 and np.std(r) > 0:
+                lo, hi = stats.t.interval(0.95, len(r) - 1, loc=np.mean(r),
+                                          scale=np.std(r, ddof=1) / math.sqrt(len(r)))
+                # the t quantiles of Boost and SciPy agree to ~1e-10 relative: of the half-width
+                close(f"  {name} interval low", q["ci"][0], lo, 0.0, 1e-9 * (hi - lo))
+                close(f"  {name} interval high", q["ci"][1], hi, 0.0, 1e-9 * (hi - lo))
+        for column, a in x["agreements"].items():
+            same = [u == v for u, v in zip(np.array(texts(tp[column]))[rows],
+                                           np.array(texts(tc[column]))[rows])]
+            if (a["agree"], a["n"]) != (sum(same), len(same)):
+                fail(f"{column}: agrees {a['agree']}/{a['n']}, the tables {sum(same)}/{len(same)}")
+            if same:
+                ci = stats.binomtest(sum(same), len(same)).proportion_ci(0.95, method="wilson")
+                close(f"  {column} agreement Wilson high", a["ci"][1], ci.high, 1e-12)
+    # the companions stay out of the comparisons between cells
+    for c in out["comparisons"] + out["proportion_comparisons"]:
+        for side in ("a", "b"):
+            v = c[side]["variant"]
+            if any(v == k["variant"] and k["cross_check_of"] for k in companions):
+                fail(f"a companion cell in a comparison: {c[side]}")
 
 
 def check_level(cdem, folder, out95):
@@ -419,7 +478,9 @@ def check_outputs(cdem, toml, work):
         fail("a second `cdem stats` with the same seed wrote other numbers")
     run([cdem, "stats", folder, "--seed", "2"])
     other = json.loads(open(stats_json).read())
-    c0, c1 = data["cases"][0]["quantities"], other["cases"][0]["quantities"]
+    # the largest cell (a companion of three realisations has few distinct resamples)
+    k = max(range(len(data["cases"])), key=lambda i: data["cases"][i]["n"])
+    c0, c1 = data["cases"][k]["quantities"], other["cases"][k]["quantities"]
     if c0["peak_load"]["mean"] != c1["peak_load"]["mean"]:
         fail("another bootstrap seed changed a mean")
     if c0["peak_load"]["ci"] == c1["peak_load"]["ci"]:
