@@ -1,15 +1,23 @@
 #!/usr/bin/python3
-"""The HTML report of a study folder: figures and tables of what `cdem stats` computed.
+"""The HTML report of a study folder: what `cdem stats` computed, answered, plotted and tabulated.
 
 Usage: studies/report.py STUDY_DIR -o REPORT_DIR [--svg] [--dpi N]
 
-Reads STUDY_DIR/study.h5 (the realisations tables, curves, crack paths and the /stats group
-that `cdem stats STUDY_DIR` writes), STUDY_DIR/stats/stats.json (or the `json` attribute of
-/stats) and, for the example crack patterns and the fibre outlines, a few record files. Writes
-REPORT_DIR/index.html (inline CSS, no script, no network: it opens offline), the figures in
-REPORT_DIR/figures/ and copies of the stats files in REPORT_DIR/data/; prints the path of
-index.html last. The statistics shown are those of stats.json and /stats (this script computes
-none of its own); histograms and ECDFs plot the raw values of the realisations tables.
+Reads STUDY_DIR/study.h5 (the realisations tables, curves, crack paths, each cell's resolved
+config and the /stats group that `cdem stats STUDY_DIR` writes), STUDY_DIR/stats/stats.json (or
+the `json` attribute of /stats) and, for the example crack patterns and the fibre outlines, a
+few record files. Writes REPORT_DIR/index.html (inline CSS, no script, no network: it opens
+offline), the figures in REPORT_DIR/figures/ and copies of the stats files in REPORT_DIR/data/;
+prints the path of index.html last.
+
+The page opens with a summary that answers the study's question in sentences generated from
+stats.json's numbers (each number a <span class="num" data-json="/json/pointer"> into
+data/stats.json, with the scale and format it is shown with, so that tests/check_report.py can
+check it), then the figures of the debonding–matrix competition, the strength distributions,
+crack patterns, damage maps, curves, crack paths and convergence, the tables, and a glossary
+built from stats.json's `glossary` (labels, units and definitions are read there, never guessed
+from names). The statistics shown are those of stats.json and /stats: this script computes none
+of its own; the box, strip and histogram plots draw the raw values of the realisations tables.
 
 Exit status: 0 the report was written (records that could not be read are skipped, named on
 stderr and in the report); 2 bad input (no study.h5, no /stats group, unreadable files)."""
@@ -27,18 +35,34 @@ import time
 import numpy as np
 
 RAN = ("failed", "max_strain")  # statuses of realisations that ran (io/layout.hpp)
-LOADS = ("initiation_load", "first_matrix_failure_load", "peak_load")
-COMPARED = LOADS + ("first_interface_onset_load",)
-LABELS = {
-    "initiation_load": "crack initiation load",
-    "first_matrix_failure_load": "load at the first matrix failure",
-    "peak_load": "peak load",
-    "first_interface_onset_load": "load at the first interface onset",
-}
+# The strength-like stresses whose distributions are drawn, and the quantities and proportions
+# the summary speaks of (names of stats.json's glossary).
+STRESSES = ("initiation_stress", "first_matrix_failure_stress", "peak_stress")
+COMPETITION = ("energy_partition", "debonded_fraction_at_peak", "debonded_fraction_at_end")
+CRACK_AND_FIBRES = ("main_crack_interface_fraction", "main_crack_fibres", "debonded_fibres")
+PROPORTIONS = ("interface_first", "debonding_dissipates_most", "initiation_near_equator")
+SUMMARY_COMPARED = ("initiation_stress", "interface_first", "energy_partition",
+                    "main_crack_interface_fraction")
+# Tables of the statistics: the strength-like quantities (stresses, then the loads they come
+# from), then the competition and crack-path quantities.
+TABLED = ("initiation_stress", "first_matrix_failure_stress", "first_interface_onset_stress",
+          "peak_stress", "initiation_load", "first_matrix_failure_load",
+          "first_interface_onset_load", "peak_load", "displacement_at_peak", "fracture_energy",
+          "interface_energy") + COMPETITION + ("damaged_interface_fraction",) + \
+    CRACK_AND_FIBRES + ("largest_debonded_arc", "main_crack_angle", "main_crack_tortuosity",
+                        "initiation_angle", "initiation_distance")
+CIRCULAR = ("main_crack_orientation", "initiation_polar_angle")  # signed angles
 SIGMA = r"$\langle\sigma_h\rangle_+$"  # positive part of the hydrostatic stress
-KN = 1e-3   # N -> kN
-UM = 1e6    # m -> µm
+UM = 1e6    # m -> µm (positions in the maps and patterns)
 MPA = 1e-6  # Pa -> MPa
+KN = 1e-3   # N -> kN
+# The colours of `cdem run --png` (io/picture.hpp, CrackPictureStyle), so that a crack pattern
+# reads the same in both; damaged interface bonds (0 < D < 1, softening), which the PNG does not
+# draw, in a pale tint of the debond colour.
+PICTURE = {"fibre_disk": "#b2b6c2", "failed_disk": "#000000", "crack": "#c80000",
+           "debond": "#ff00ff", "damaged": "#ffa8ff", "fibre_outline": "#3c3c3c",
+           "crack_path": "#ff8c00"}
+BOND_MATRIX, BOND_FIBRE, BOND_INTERFACE = 0, 1, 2  # /bonds/family (io/layout.hpp)
 
 
 class InputError(Exception):
@@ -52,41 +76,47 @@ def esc(x):
     return html.escape(str(x), quote=True)
 
 
-def num(x, digits=4):
+def is_number(x):
+    return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+
+
+def shown_format(x):
+    """The format of a shown value: one decimal from 100 up, else three significant digits."""
+    return ".1f" if abs(x) >= 100 else ".3g"
+
+
+def num(x, fmt=None):
     """A number of a table or a legend, '—' for null/non-finite."""
-    if x is None:
-        return "—"
-    try:
-        x = float(x)
-    except (TypeError, ValueError):
-        return str(x)
-    if not math.isfinite(x):
-        return "—"
-    return f"{x:.{digits}g}"
+    if not is_number(x):
+        return "—" if x is None or isinstance(x, (int, float)) else str(x)
+    return format(x, fmt or shown_format(x))
 
 
-def kn(x, digits=1):
-    """A load in N written in kN with `digits` decimals."""
-    if x is None or not isinstance(x, (int, float)) or not math.isfinite(x):
-        return "—"
-    return f"{x * KN:.{digits}f}"
+def p_format(p, alpha=0.05):
+    """Two significant digits (an exponent below 0.001), more when two would round p across
+    the significance level alpha (0.0496 is not written 0.05)."""
+    if p < 1e-3:
+        return ".1e"
+    for digits in (2, 3, 4, 6):
+        fmt = f".{digits}g"
+        if (float(format(p, fmt)) < alpha) == (p < alpha):
+            return fmt
+    return ".10g"
+
+
+def pval(p, alpha=0.05):
+    return format(p, p_format(p, alpha)) if is_number(p) else "—"
 
 
 def interval(pair, f=num):
-    if not pair or pair[0] is None or pair[1] is None:
+    if not pair or not is_number(pair[0]) or not is_number(pair[1]):
         return "—"
     return f"[{f(pair[0])}, {f(pair[1])}]"
 
 
 def frac(x):
-    """A proportion with 3 decimals, '—' for null."""
-    return "—" if x is None or not math.isfinite(x) else f"{x:.3f}"
-
-
-def pval(p):
-    if p is None or not math.isfinite(p):
-        return "—"
-    return f"{p:.2g}" if p >= 1e-3 else f"{p:.1e}"
+    """A proportion with 2 decimals, '—' for null."""
+    return num(x, ".2f")
 
 
 def slug(text):
@@ -96,6 +126,51 @@ def slug(text):
 def finite(v):
     v = np.asarray(v, dtype=float)
     return v[np.isfinite(v)]
+
+
+def pointer(*parts):
+    """A JSON pointer (RFC 6901) to a value of stats.json."""
+    return "".join("/" + str(p).replace("~", "~0").replace("/", "~1") for p in parts)
+
+
+# ---------------------------------------------------------------- what the numbers mean
+
+
+class Glossary:
+    """stats.json's `glossary`: each quantity's label, unit, display unit and scale and
+    definition, each proportion's label and definition. A name the glossary lacks (a
+    stats.json from before it) is shown under its column name, in SI units."""
+
+    def __init__(self, doc):
+        g = doc.get("glossary") or {}
+        self.quantities = g.get("quantities") or {}
+        self.proportions = g.get("proportions") or {}
+
+    def entry(self, name):
+        return self.quantities.get(name) or self.proportions.get(name) or {}
+
+    def label(self, name):
+        return self.entry(name).get("label") or name.replace("_", " ")
+
+    def unit(self, name):
+        """The display unit ('' for a fraction or a count); 'um' is written µm."""
+        e = self.quantities.get(name) or {}
+        unit = e.get("display_unit", e.get("unit", "")) or ""
+        return {"um": "µm", "1": "", "m2": "m²", "deg": "°"}.get(unit, unit)
+
+    def scale(self, name):
+        s = (self.quantities.get(name) or {}).get("display_scale")
+        return float(s) if is_number(s) else 1.0
+
+    def axis(self, name):
+        unit = self.unit(name)
+        return f"{self.label(name)} [{unit}]" if unit else f"{self.label(name)} [-]"
+
+    def definition(self, name):
+        return self.entry(name).get("definition") or ""
+
+    def known(self, name):
+        return name in self.quantities or name in self.proportions
 
 
 # ---------------------------------------------------------------- inputs
@@ -115,23 +190,29 @@ def attr_text(value):
 
 
 class Cell:
-    """One case/variant: its stats.json entry, its realisations table and its /stats arrays."""
+    """One case/variant: its stats.json entry (and index in "cases"), its realisations table,
+    its curves and crack paths, its /stats arrays and the thickness of its config."""
 
-    def __init__(self, entry):
+    def __init__(self, entry, index):
         self.entry = entry
+        self.index = index
         self.case = str(entry["case"])
         self.variant = str(entry["variant"])
         self.name = f"{self.case}/{self.variant}"
         self.slug = slug(f"{self.case}_{self.variant}")
         self.table = {}
-        self.curves = []          # (displacement, load) per realisation that ran
+        self.curves = []          # (displacement, mean of the two edges' loads) per realisation
         self.paths = {}           # row -> main crack path [m]
         self.envelope = None
         self.damage = None
         self.convergence = {}
+        self.thickness = None     # specimen.thickness of the cell's resolved config [m]
 
     def q(self, name):
         return (self.entry.get("quantities") or {}).get(name) or {}
+
+    def p(self, name):
+        return (self.entry.get("proportions") or {}).get(name) or {}
 
     def column(self, name):
         return self.table.get(name, np.array([]))
@@ -149,6 +230,25 @@ class Cell:
         return finite(v[self.ran])
 
 
+def load_json(path, f, folder):
+    """stats.json from STUDY_DIR/stats, else the json attribute of /stats; (doc, its path)."""
+    json_path = os.path.join(folder, "stats", "stats.json")
+    if os.path.isfile(json_path):
+        try:
+            with open(json_path, encoding="utf-8") as fj:
+                return json.load(fj), json_path
+        except (OSError, ValueError) as e:
+            raise InputError(f"{json_path} cannot be read: {e}") from None
+    if "json" in f["stats"].attrs:
+        where = f"{path}:/stats (attribute json)"
+        try:
+            return json.loads(attr_text(f["stats"].attrs["json"])), where
+        except ValueError as e:
+            raise InputError(f"{where} is not JSON: {e}") from None
+    raise InputError(f"neither {json_path} nor the json attribute of /stats in {path}:"
+                     f" run `cdem stats {folder}` first")
+
+
 def read_study(folder):
     """study.h5, stats.json and the /stats arrays; InputError naming the file on failure."""
     import h5py
@@ -162,22 +262,7 @@ def read_study(folder):
     with f:
         if "stats" not in f:
             raise InputError(f"{path} has no /stats group: run `cdem stats {folder}` first")
-        json_path = os.path.join(folder, "stats", "stats.json")
-        if os.path.isfile(json_path):
-            try:
-                with open(json_path, encoding="utf-8") as fj:
-                    doc = json.load(fj)
-            except (OSError, ValueError) as e:
-                raise InputError(f"{json_path} cannot be read: {e}") from None
-        elif "json" in f["stats"].attrs:
-            json_path = f"{path}:/stats (attribute json)"
-            try:
-                doc = json.loads(attr_text(f["stats"].attrs["json"]))
-            except ValueError as e:
-                raise InputError(f"{json_path} is not JSON: {e}") from None
-        else:
-            raise InputError(f"neither {json_path} nor the json attribute of /stats in {path}:"
-                             f" run `cdem stats {folder}` first")
+        doc, json_path = load_json(path, f, folder)
         if not isinstance(doc, dict) or not isinstance(doc.get("cases"), list):
             raise InputError(f"{json_path}: no \"cases\" list (not written by `cdem stats`?)")
         provenance = {}
@@ -185,8 +270,8 @@ def read_study(folder):
             provenance = {k: attr_text(v) for k, v in f["provenance"].attrs.items()}
         cells = []
         try:
-            for entry in doc["cases"]:
-                cell = Cell(entry)
+            for index, entry in enumerate(doc["cases"]):
+                cell = Cell(entry, index)
                 read_cell(f, cell, path)
                 cells.append(cell)
         except (KeyError, ValueError, TypeError, OSError) as e:
@@ -195,12 +280,37 @@ def read_study(folder):
             "provenance": provenance}
 
 
+def config_thickness(group):
+    """specimen.thickness [m] of a cell's resolved config (the `config` attribute, TOML), or
+    None when it cannot be read."""
+    import tomllib
+    if "config" not in group.attrs:
+        return None
+    try:
+        config = tomllib.loads(attr_text(group.attrs["config"]))
+    except tomllib.TOMLDecodeError:
+        return None
+    t = (config.get("specimen") or {}).get("thickness")
+    return float(t) if is_number(t) else None
+
+
+def mean_of_edges(curves, start, end):
+    """A realisation's load: the mean of the loaded edge's and the supports' reactions (in an
+    explicit run they differ by the specimen's inertia, a stress wave crossing it; their mean is
+    the material's response, what cdem stats' envelope uses); the load alone without them."""
+    load = curves["load"][start:end]
+    if "support_load" in curves:
+        return 0.5 * (load + curves["support_load"][start:end])
+    return load
+
+
 def read_cell(f, cell, path):
     base = f"cells/{cell.case}/{cell.variant}"
     if base not in f:
         raise InputError(f"{path}: stats.json names the cell {cell.name}, which has no /{base}"
                          f" (stats from another study? re-run `cdem stats`)")
     g = f[base]
+    cell.thickness = config_thickness(g)
     t = g["realisations"]
     names = [attr_text(c) for c in t.attrs["columns"]] if "columns" in t.attrs else list(t)
     for name in names:
@@ -212,16 +322,23 @@ def read_cell(f, cell, path):
     rows = len(cell.column("status"))
     ran = cell.ran
     if "curves" in g and "offsets" in g["curves"]:
-        off = g["curves/offsets"][()]
-        disp, load = g["curves/displacement"][()], g["curves/load"][()]
+        c = {k: g["curves"][k][()] for k in ("displacement", "load", "support_load", "offsets")
+             if k in g["curves"]}
+        off = c["offsets"]
         for i in range(min(rows, len(off) - 1)):
             if ran[i] and off[i + 1] > off[i]:
-                cell.curves.append((disp[off[i]:off[i + 1]], load[off[i]:off[i + 1]]))
+                cell.curves.append((c["displacement"][off[i]:off[i + 1]],
+                                    mean_of_edges(c, off[i], off[i + 1])))
     if "main_crack_path" in g and "offsets" in g["main_crack_path"]:
         off = g["main_crack_path/offsets"][()]
         xy = g["main_crack_path/xy"][()]
         for i in range(min(rows, len(off) - 1)):
             cell.paths[i] = xy[off[i]:off[i + 1]]
+    read_cell_arrays(f, cell)
+
+
+def read_cell_arrays(f, cell):
+    """The cell's /stats arrays: envelope, damage map, convergence."""
     s = f"stats/cells/{cell.case}/{cell.variant}"
     if s not in f:
         return
@@ -237,6 +354,20 @@ def read_cell(f, cell, path):
         for name in s["convergence"]:
             c = s["convergence"][name]
             cell.convergence[name] = {k: c[k][()] for k in c}
+
+
+def final_bonds(f):
+    """The bonds at the final frame: pairs [bond, 2], family, state (1 broken), damage D."""
+    b = f["bonds"]
+    state, damage = b["state"][()], b["damage"][()] if "damage" in b else None
+    if "frames/bond_state" in f and f["frames/bond_state"].shape[0] > 0:
+        state = f["frames/bond_state"][-1]
+    if "frames/bond_damage" in f and f["frames/bond_damage"].shape[0] > 0:
+        damage = f["frames/bond_damage"][-1]
+    if damage is None:
+        damage = np.zeros(len(state))
+    return {"pairs": b["pairs"][()], "family": b["family"][()], "state": state,
+            "damage": damage}
 
 
 class Records:
@@ -267,6 +398,7 @@ class Records:
                     "stress": p["stress_hydrostatic_positive/value"][stress_frame],
                     "failed": p["failed/value"][final] > 0.5,
                     "box": p["box/edges"][()],
+                    "bonds": final_bonds(f) if "bonds" in f else None,
                     "inclusions": f["cracks/inclusions"][()] if "cracks/inclusions" in f
                     else np.zeros((0, 3)),
                     "frame": names[stress_frame] if stress_frame < len(names) else "?"}
@@ -287,11 +419,49 @@ class Records:
             return None
 
 
+class Context:
+    """What every figure and section reads: the stats document, the cells, the glossary, the
+    level, and where each cell goes on an axis across cells (cases along x, variants beside
+    each other in their own colour)."""
+
+    def __init__(self, study):
+        self.study = study
+        self.doc = study["doc"]
+        self.cells = study["cells"]
+        self.gloss = Glossary(self.doc)
+        s = self.doc.get("study") or {}
+        self.level = s.get("level") if is_number(s.get("level")) else 0.95
+        self.alpha = 1.0 - self.level  # the significance level the tests are read at
+        self.pct = num(100 * self.level, ".3g")
+        self.cases = list(dict.fromkeys(c.case for c in self.cells))
+        self.variants = list(dict.fromkeys(c.variant for c in self.cells))
+        self.two_factor = self.doc.get("two_factor") or None
+        self.cite = Cite(self.doc, self.alpha)
+        self.shown = {}  # the quantities and proportions the page shows, in order
+
+    def show(self, names):
+        for n in names:
+            self.shown.setdefault(n)
+
+    def by_name(self, case, variant):
+        return next((c for c in self.cells if c.case == case and c.variant == variant), None)
+
+    def position(self, cell, width=0.62):
+        """x of a cell on an axis across cells: its case's index, offset by its variant."""
+        k, nv = self.variants.index(cell.variant), len(self.variants)
+        offset = 0.0 if nv == 1 else (k / (nv - 1) - 0.5) * width * (nv - 1) / nv
+        return self.cases.index(cell.case) + offset
+
+    def colour(self, cell):
+        return f"C{self.variants.index(cell.variant) % 10}"
+
+
 # ---------------------------------------------------------------- figures
 
 
 class Figures:
-    """Saves figures under REPORT_DIR/figures and keeps what the HTML lists."""
+    """Saves figures under REPORT_DIR/figures and keeps what the HTML lists. The bounding box
+    is the figure's drawn content, so legends placed below the axes are kept."""
 
     def __init__(self, out, svg, dpi):
         self.dir = os.path.join(out, "figures")
@@ -301,32 +471,74 @@ class Figures:
 
     def save(self, fig, name):
         import matplotlib.pyplot as plt
-        fig.savefig(os.path.join(self.dir, name + ".png"), dpi=self.dpi)
+        kw = {"bbox_inches": "tight", "pad_inches": 0.06}
+        fig.savefig(os.path.join(self.dir, name + ".png"), dpi=self.dpi, **kw)
         files = [f"figures/{name}.png"]
         if self.svg:
-            fig.savefig(os.path.join(self.dir, name + ".svg"))
+            fig.savefig(os.path.join(self.dir, name + ".svg"), **kw)
             files.append(f"figures/{name}.svg")
         plt.close(fig)
         self.saved.append(files[0])
         return files
 
 
-def panels(n, width=4.4, height=3.3, layout="tight", **kw):
-    """A figure with n axes on a grid of up to 3 columns; unused axes hidden."""
+def panels(n, width=3.7, height=3.0, cols=3, **kw):
+    """A figure with n axes on a grid of up to `cols` columns; unused axes hidden."""
     import matplotlib.pyplot as plt
-    cols = max(1, min(3, n))
+    cols = max(1, min(cols, n))
     rows = max(1, math.ceil(n / cols))
     fig, axes = plt.subplots(rows, cols, figsize=(width * cols, height * rows), squeeze=False,
-                             layout=layout, **kw)
+                             layout="constrained", **kw)
     axes = list(axes.ravel())
     for ax in axes[n:]:
         ax.set_visible(False)
     return fig, axes[:n]
 
 
+def cell_panels(ctx, width=3.5, height=2.8, **kw):
+    """One axes per cell, in cell order: cases in columns and variants in rows when the cells
+    form that grid (up to 3 cases), else up to 3 columns in cell order."""
+    import matplotlib.pyplot as plt
+    nc, nv = len(ctx.cases), len(ctx.variants)
+    if nv > 1 and nc <= 3 and len(ctx.cells) == nc * nv:
+        fig, grid = plt.subplots(nv, nc, figsize=(width * nc, height * nv), squeeze=False,
+                                 layout="constrained", **kw)
+        return fig, [grid[ctx.variants.index(c.variant)][ctx.cases.index(c.case)]
+                     for c in ctx.cells]
+    return panels(len(ctx.cells), width, height, **kw)
+
+
+def legend_below(fig, handles, cols=3):
+    """A legend under the figure's axes, where it covers no data."""
+    if handles:
+        fig.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, 0.0),
+                   ncols=min(cols, len(handles)), fontsize=8, frameon=False)
+
+
 def no_data(ax, text):
-    ax.text(0.5, 0.5, text, ha="center", va="center", transform=ax.transAxes,
-            color="0.4", wrap=True)
+    ax.text(0.5, 0.5, text, ha="center", va="center", transform=ax.transAxes, color="0.4",
+            wrap=True, bbox=dict(boxstyle="round", fc="white", ec="none", alpha=0.9), zorder=6)
+
+
+def counts_axis(ax):
+    """A y axis of counts: integer ticks."""
+    from matplotlib.ticker import MaxNLocator
+    ax.yaxis.set_major_locator(MaxNLocator(integer=True))
+
+
+def cells_axis(ax, ctx):
+    """The x axis across cells: a tick per case; variants beside each other."""
+    ax.set_xticks(range(len(ctx.cases)), [c.replace("_", " ") for c in ctx.cases])
+    ax.set_xlim(-0.6, len(ctx.cases) - 0.4)
+    ax.grid(axis="y", alpha=0.3)
+
+
+def variant_handles(ctx, marker="o"):
+    from matplotlib.lines import Line2D
+    if len(ctx.variants) < 2:
+        return []
+    return [Line2D([], [], color=f"C{k % 10}", marker=marker, ls="none", label=f"{v} interface"
+                   if len(ctx.variants) == 2 else v) for k, v in enumerate(ctx.variants)]
 
 
 def weibull_pdf(x, modulus, scale):
@@ -336,171 +548,308 @@ def weibull_pdf(x, modulus, scale):
         return np.where(x > 0, modulus / scale * z ** (modulus - 1) * np.exp(-z ** modulus), 0)
 
 
-def figure_histograms(figs, cells, quantity):
-    """Histogram (density, kN) of a load per cell over the realisations that ran, with the
-    Weibull density of stats.json (modulus m, scale λ) and the mean's bootstrap interval."""
-    fig, axes = panels(len(cells), sharex=True)
-    allv = np.concatenate([c.values(quantity) for c in cells] + [np.array([])]) * KN
-    lo, hi = (allv.min(), allv.max()) if allv.size else (0.0, 1.0)
+def shared_range(ctx, name):
+    """The range of a quantity's raw values over every cell (display units), padded."""
+    allv = np.concatenate([c.values(name) for c in ctx.cells] + [np.array([])])
+    allv = allv * ctx.gloss.scale(name)
+    lo, hi = (float(allv.min()), float(allv.max())) if allv.size else (0.0, 1.0)
     if hi <= lo:
         lo, hi = lo - 0.5 * max(abs(lo) * 0.05, 1), hi + 0.5 * max(abs(hi) * 0.05, 1)
     pad = 0.08 * (hi - lo)
-    grid = np.linspace(max(0.0, lo - 3 * pad), hi + 3 * pad, 300)
-    for ax, c in zip(axes, cells):
-        v = c.values(quantity) * KN
-        q = c.q(quantity)
-        ax.set_title(f"{c.name} (n = {v.size})", fontsize=10)
-        ax.set_xlabel(f"{LABELS[quantity]} [kN]")
-        ax.set_ylabel("density [1/kN]")
+    return lo - pad, hi + pad
+
+
+def shared_bins(ctx, name, lo, hi):
+    """Bin edges over [lo, hi], the same in every panel, as wide as a typical cell needs for
+    about 2 n^(1/3) bins across its own values (Rice's rule), so that a cell whose values are
+    narrow next to the others' still shows its shape."""
+    widths = []
+    for c in ctx.cells:
+        v = c.values(name) * ctx.gloss.scale(name)
+        if v.size > 1 and v.max() > v.min():
+            widths.append((v.max() - v.min()) / math.ceil(2 * v.size ** (1 / 3)))
+    count = int(np.clip((hi - lo) / np.median(widths), 5, 60)) if widths else 5
+    return np.linspace(lo, hi, count + 1)
+
+
+def figure_histograms(figs, ctx, name):
+    """Histogram (density, display units) of a quantity per cell over the realisations that
+    ran, with the Weibull density of stats.json's fit and its mean with the interval."""
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+    g = ctx.gloss
+    scale = g.scale(name)
+    fig, axes = cell_panels(ctx, sharex=True)
+    lo, hi = shared_range(ctx, name)
+    edges = shared_bins(ctx, name, lo, hi)
+    grid = np.linspace(max(0.0, lo - (hi - lo) * 0.2), hi + (hi - lo) * 0.2, 300)
+    for ax, c in zip(axes, ctx.cells):
+        v = c.values(name) * scale
+        q = c.q(name)
+        w = q.get("weibull") or {}
+        ax.set_title(f"{c.name} (n = {v.size})\nmean {scaled(q.get('mean'), scale)} "
+                     f"{scaled_interval(q.get('ci'), scale)}, Weibull m = "
+                     f"{num(w.get('modulus'), '.3g')}", fontsize=8)
+        ax.set_xlabel(g.axis(name))
+        ax.set_ylabel(f"density [1/{g.unit(name) or '-'}]")
         if v.size == 0:
-            no_data(ax, f"no {LABELS[quantity]}\n(no realisation has one)")
+            no_data(ax, f"no {g.label(name)}\n(no realisation has one)")
             continue
-        bins = int(np.clip(math.ceil(2 * v.size ** (1 / 3)), 3, 30))
-        ax.hist(v, bins=np.linspace(lo - pad, hi + pad, bins + 1), density=True, color="C0",
-                alpha=0.55, edgecolor="white", label="realisations")
-        w = q.get("weibull")
-        if w and w.get("modulus") and w.get("scale"):
-            m, s = w["modulus"], w["scale"] * KN
-            ci = interval(w.get("modulus_ci95"), lambda x: num(x, 3))
-            label = (f"Weibull m = {num(m, 3)} {ci}"
-                     f"\nλ = {num(s, 4)} kN, KS p = {pval(w.get('p_ks'))}")
-            ax.plot(grid, weibull_pdf(grid, m, s), color="C3", lw=1.8, label=label)
-        else:
-            ax.plot([], [], " ", label="no Weibull fit (n < 3 or a value ≤ 0)")
-        ci = q.get("ci95") or [None, None]
-        if q.get("mean") is not None:
-            ax.axvline(q["mean"] * KN, color="k", lw=1, ls="--",
-                       label=f"mean {kn(q['mean'])} kN, CI {interval(ci, kn)}")
-        ax.legend(fontsize=7, loc="upper left")
-    fig.suptitle(f"Distribution of the {LABELS[quantity]} per cell", fontsize=11)
-    return figs.save(fig, f"histogram_{quantity}")
+        ax.hist(v, bins=edges, density=True, color="C0", alpha=0.55, edgecolor="white")
+        if is_number(w.get("modulus")) and is_number(w.get("scale")):
+            ax.plot(grid, weibull_pdf(grid, w["modulus"], w["scale"] * scale), color="C3",
+                    lw=1.6)
+        if is_number(q.get("mean")):
+            ax.axvline(q["mean"] * scale, color="k", lw=1, ls="--")
+    legend_below(fig, [Patch(color="C0", alpha=0.55, label="realisations"),
+                       Line2D([], [], color="C3", lw=1.6, label="Weibull density (stats.json)"),
+                       Line2D([], [], color="k", ls="--", lw=1, label="mean")])
+    fig.suptitle(f"Distribution of the {g.label(name)} per cell", fontsize=10)
+    return figs.save(fig, f"histogram_{name}")
 
 
-def comparison_list(doc, quantity, cells):
-    names = {c.name for c in cells}
-    out = []
-    for comp in doc.get("comparisons") or []:
-        if comp.get("quantity") != quantity:
-            continue
-        a = f"{comp['a']['case']}/{comp['a']['variant']}"
-        b = f"{comp['b']['case']}/{comp['b']['variant']}"
-        if a in names and b in names:
-            out.append((a, b, comp))
-    return out
-
-
-def figure_ecdf(figs, cells, doc, quantity="initiation_load"):
-    """ECDFs of a load (raw values, kN) of every cell on one axis, with each comparison's
-    Mann–Whitney p and two-sample KS D from stats.json."""
+def figure_ecdf(figs, ctx, name="initiation_stress"):
+    """ECDFs of a quantity (raw values, display units) of every cell on one axis."""
     import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(figsize=(7.5, 4.8), layout="tight")
-    drawn = 0
-    for i, c in enumerate(cells):
-        v = np.sort(c.values(quantity)) * KN
+    g = ctx.gloss
+    fig, ax = plt.subplots(figsize=(6.4, 3.8), layout="constrained")
+    styles = ["-", "--", ":", "-."]
+    handles = []
+    for c in ctx.cells:
+        v = np.sort(c.values(name)) * g.scale(name)
         if v.size == 0:
-            ax.plot([], [], " ", label=f"{c.name}: no values")
+            handles.append(ax.plot([], [], " ", label=f"{c.name}: no values")[0])
             continue
         y = np.arange(1, v.size + 1) / v.size
-        ax.step(np.concatenate([[v[0]], v]), np.concatenate([[0], y]), where="post",
-                color=f"C{i % 10}", lw=1.6, label=f"{c.name} (n = {v.size})")
-        drawn += 1
-    lines = []
-    for a, b, comp in comparison_list(doc, quantity, cells):
-        mw, ks = comp.get("mann_whitney") or {}, comp.get("ks") or {}
-        lines.append(f"{a} vs {b}: Mann–Whitney p = {pval(mw.get('p'))}, "
-                     f"KS D = {num(ks.get('D'), 3)} (p = {pval(ks.get('p'))})")
-    if lines:
-        ax.text(0.99, 0.02, "\n".join(lines), transform=ax.transAxes, ha="right", va="bottom",
-                fontsize=7, bbox=dict(boxstyle="round", fc="white", ec="0.7", alpha=0.9))
-    else:
-        ax.set_title("no comparison (one cell, or no pair of the same variant)", fontsize=9)
-    if not drawn:
-        no_data(ax, f"no {LABELS[quantity]} in any cell")
+        ls = styles[ctx.cases.index(c.case) % len(styles)]
+        handles.append(ax.step(np.concatenate([[v[0]], v]), np.concatenate([[0], y]),
+                               where="post", color=ctx.colour(c), ls=ls, lw=1.6,
+                               label=f"{c.name} (n = {v.size})")[0])
     ax.set_ylim(-0.02, 1.02)
-    ax.set_xlabel(f"{LABELS[quantity]} [kN]")
-    ax.set_ylabel("fraction of realisations ≤ load")
-    ax.legend(fontsize=8, loc="upper left")
+    ax.set_xlabel(g.axis(name))
+    ax.set_ylabel("fraction of realisations ≤ x")
     ax.grid(alpha=0.3)
-    fig.suptitle(f"Empirical distribution functions of the {LABELS[quantity]}", fontsize=11)
-    return figs.save(fig, f"ecdf_{quantity}")
+    legend_below(fig, handles, cols=2)
+    fig.suptitle(f"Empirical distribution functions of the {g.label(name)}", fontsize=10)
+    return figs.save(fig, f"ecdf_{name}")
 
 
-def figure_outcomes(figs, cells, doc):
-    """Per cell, the fraction of realisations whose first mechanism is interface debonding and
-    matrix failure, with Wilson intervals (stats.json); Fisher exact p between cells."""
-    import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(figsize=(max(6.0, 1.6 * len(cells) + 3), 4.6), layout="tight")
-    x = np.arange(len(cells))
-    width = 0.38
-    kinds = [("interface_first", "interface debonding first", "C1", "interface_onset"),
-             ("matrix_first", "matrix failure first", "C0", "matrix_failure")]
-    for k, (key, label, colour, count) in enumerate(kinds):
-        frac, err_lo, err_hi = [], [], []
-        for c in cells:
-            o = (c.entry.get("outcomes") or {}).get(key) or {}
-            f = o.get("fraction")
-            ci = o.get("ci95") or [None, None]
-            frac.append(f if f is not None else np.nan)
-            err_lo.append(max(0.0, f - ci[0]) if f is not None and ci[0] is not None else 0)
-            err_hi.append(max(0.0, ci[1] - f) if f is not None and ci[1] is not None else 0)
-        pos = x + (k - 0.5) * width
-        ax.bar(pos, frac, width, color=colour, alpha=0.8, label=label,
-               yerr=[err_lo, err_hi], capsize=4, error_kw=dict(lw=1, ecolor="k"))
-        for p, c, f in zip(pos, cells, frac):
-            o = c.entry.get("outcomes") or {}
-            text = f"{o.get(count, '?')}/{o.get('n', '?')}"
-            ax.text(p, (0 if not np.isfinite(f) else f) + 0.02, text, ha="center",
-                    va="bottom", fontsize=7)
-    ax.set_xticks(x, [c.name for c in cells], rotation=15 if len(cells) > 3 else 0,
-                  fontsize=8)
-    ax.set_ylim(0, 1.25)
-    ax.set_ylabel("fraction of realisations [-]")
-    ax.axhline(1, color="0.8", lw=0.8)
-    lines = []
-    for a, b, comp in comparison_list(doc, "first_mechanism", cells):
-        fi = comp.get("fisher") or {}
-        lines.append(f"{a} vs {b}: Fisher p = {pval(fi.get('p'))}")
-    if lines:
-        ax.text(0.99, 0.98, "\n".join(lines), transform=ax.transAxes, ha="right", va="top",
-                fontsize=7, bbox=dict(boxstyle="round", fc="white", ec="0.7", alpha=0.9))
-    ax.legend(fontsize=8, loc="upper left")
-    level = (doc.get("study") or {}).get("level", 0.95)
-    fig.suptitle(f"First mechanism per cell ({num(100 * level, 3)} % Wilson intervals)",
-                 fontsize=11)
-    return figs.save(fig, "outcomes_first_mechanism")
+def spread(n, width):
+    """Deterministic horizontal offsets for n points of a strip plot (golden-ratio sequence)."""
+    return ((np.arange(n) * 0.6180339887498949) % 1.0 - 0.5) * width
 
 
-def figure_convergence(figs, cells, doc, quantity="initiation_load"):
-    """Running mean of a load (kN) against the number of realisations, with its t-interval
-    (/stats/.../convergence), the ±relative_half_width band around the final mean and the
-    realisations stats.json says that half-width needs."""
-    fig, axes = panels(len(cells))
-    rhw = (doc.get("study") or {}).get("relative_half_width", 0.05) or 0.05
-    for ax, c in zip(axes, cells):
-        conv = c.convergence.get(quantity)
-        ax.set_title(c.name, fontsize=10)
-        ax.set_xlabel("realisations [-]")
-        ax.set_ylabel(f"running mean of the {LABELS[quantity]} [kN]", fontsize=8)
-        if not conv or len(conv.get("n", [])) == 0:
-            no_data(ax, "no convergence data\n(no values)")
+def strip_axes(ax, ctx, name):
+    """Per cell: the box of the raw values (quartiles, whiskers to 1.5 IQR), the values as
+    points, and stats.json's mean with its interval (black diamond and bar) beside them."""
+    scale = ctx.gloss.scale(name)
+    w = 0.5 / max(1, len(ctx.variants))
+    for c in ctx.cells:
+        x, v = ctx.position(c), c.values(name) * scale
+        if v.size:
+            ax.boxplot([v], positions=[x], widths=w, showfliers=False, patch_artist=True,
+                       boxprops=dict(facecolor="none", edgecolor=ctx.colour(c)),
+                       medianprops=dict(color=ctx.colour(c)), whiskerprops=dict(color="0.5"),
+                       capprops=dict(color="0.5"), manage_ticks=False)
+            ax.plot(x + spread(v.size, 0.7 * w), v, "o", ms=3, color=ctx.colour(c), alpha=0.6)
+        q = c.q(name)
+        mean, ci = q.get("mean"), q.get("ci") or [None, None]
+        if is_number(mean):
+            err = [[mean - ci[0]], [ci[1] - mean]] if all(map(is_number, ci)) else None
+            ax.errorbar([x + 0.62 * w], [mean * scale], yerr=None if err is None else
+                        np.array(err) * scale, fmt="D", color="k", ms=4, capsize=3, lw=1)
+    cells_axis(ax, ctx)
+    ax.set_ylabel(ctx.gloss.axis(name), fontsize=8)
+
+
+def figure_strips(figs, ctx, names, stem, title):
+    """Box and strip plots of quantities across cells, one panel per quantity."""
+    from matplotlib.lines import Line2D
+    fig, axes = panels(len(names), width=3.5, height=3.0, cols=3)
+    for ax, name in zip(axes, names):
+        ax.set_title(ctx.gloss.label(name), fontsize=9)
+        if not any(c.values(name).size for c in ctx.cells):
+            no_data(ax, "no values in any cell")
+        strip_axes(ax, ctx, name)
+    legend_below(fig, variant_handles(ctx) + [
+        Line2D([], [], color="k", marker="D", ms=4, ls="-", lw=1,
+               label=f"mean and its {ctx.pct} % interval (stats.json)")], cols=3)
+    fig.suptitle(title, fontsize=10)
+    return figs.save(fig, stem)
+
+
+def proportion_axes(ax, ctx, name):
+    """Per cell the proportion (k/n) with its Wilson interval, on the axis across cells."""
+    for c in ctx.cells:
+        p = c.p(name)
+        x, f, ci = ctx.position(c), p.get("fraction"), p.get("ci") or [None, None]
+        if not is_number(f):
+            ax.text(x, 0.02, "n = 0", ha="center", fontsize=7, color="0.4")
             continue
-        n = np.asarray(conv["n"], dtype=float)
-        mean = np.asarray(conv["mean"], dtype=float) * KN
-        ax.fill_between(n, np.asarray(conv["low"], float) * KN,
-                        np.asarray(conv["high"], float) * KN, color="C0", alpha=0.25,
-                        label="t-interval of the mean")
-        ax.plot(n, mean, "o-", color="C0", ms=3, lw=1.4, label="running mean")
-        final = mean[np.isfinite(mean)][-1] if np.isfinite(mean).any() else np.nan
-        need = c.q(quantity).get("realisations_needed")
-        if np.isfinite(final):
-            ax.axhspan(final * (1 - rhw), final * (1 + rhw), color="C2", alpha=0.12,
-                       label=f"±{num(100 * rhw, 3)} % of the final mean")
-        ax.plot([], [], " ", label=f"needed for ±{num(100 * rhw, 3)} %: "
-                f"{need if need is not None else '—'} (have {int(n[-1])})")
-        ax.legend(fontsize=7, loc="best")
-        ax.set_xlim(0.5, max(n[-1], 1) + 0.5)
-    fig.suptitle(f"Convergence of the mean {LABELS[quantity]}", fontsize=11)
-    return figs.save(fig, f"convergence_{quantity}")
+        err = [[max(0.0, f - ci[0])], [max(0.0, ci[1] - f)]] if all(map(is_number, ci)) \
+            else None
+        ax.errorbar([x], [f], yerr=err, fmt="o", color=ctx.colour(c), ms=5, capsize=4, lw=1.2)
+        top = ci[1] if is_number(ci[1]) else f
+        ax.text(x, min(top, 1.0) + 0.03, f"{p.get('k', '?')}/{p.get('n', '?')}", ha="center",
+                va="bottom", fontsize=7)
+    ax.axhline(0.5, color="0.6", lw=0.8, ls=":")
+    ax.set_ylim(-0.04, 1.14)
+    cells_axis(ax, ctx)
+    ax.set_ylabel("fraction of realisations [-]", fontsize=8)
+
+
+def figure_proportions(figs, ctx, names=PROPORTIONS):
+    """The proportions of realisations (stats.json's k/n and Wilson intervals) across cells."""
+    fig, axes = panels(len(names), width=3.5, height=3.0, cols=3)
+    for ax, name in zip(axes, names):
+        ax.set_title(ctx.gloss.label(name), fontsize=9)
+        proportion_axes(ax, ctx, name)
+    legend_below(fig, variant_handles(ctx))
+    fig.suptitle(f"Proportions of realisations with {ctx.pct} % Wilson intervals", fontsize=10)
+    return figs.save(fig, "proportions")
+
+
+def equator_threshold(ctx):
+    t = (ctx.gloss.proportions.get("initiation_near_equator") or {}).get("at_least")
+    return float(t) if is_number(t) else 45.0
+
+
+def figure_initiation_angle(figs, ctx, name="initiation_angle", bin_width=10.0):
+    """Per cell, the histogram of the folded initiation angle (0° the pole on the load axis,
+    90° the equator) with the near-equator proportion of stats.json."""
+    fig, axes = cell_panels(ctx, sharex=True, sharey=True)
+    edges = np.arange(0.0, 90.0 + bin_width, bin_width)
+    threshold = equator_threshold(ctx)
+    for ax, c in zip(axes, ctx.cells):
+        v = c.values(name)
+        p = c.p("initiation_near_equator")
+        near = (f"near the equator {p['k']}/{p['n']} {interval(p.get('ci'), frac)}"
+                if p.get("n") else "no site on a fibre")
+        ax.set_title(f"{c.name} (n = {v.size})\n{near}", fontsize=8)
+        counts_axis(ax)
+        if v.size:
+            ax.hist(np.clip(v, 0, 90), bins=edges, color=ctx.colour(c), alpha=0.6,
+                    edgecolor="white")
+        else:
+            no_data(ax, "no initiation site on a fibre")
+        ax.axvline(threshold, color="k", ls=":", lw=1)
+        ax.set_xticks([0, 15, 30, 45, 60, 75, 90],
+                      ["0\npole", "15", "30", "45", "60", "75", "90\nequator"])
+        ax.set_xlim(0, 90)
+        ax.set_xlabel(ctx.gloss.axis(name), fontsize=8)
+        ax.set_ylabel("realisations")
+    fig.suptitle("Where the main crack starts on its fibre (folded polar angle; dotted: "
+                 f"{num(threshold, '.3g')}°)", fontsize=10)
+    return figs.save(fig, "histogram_initiation_angle")
+
+
+def two_factor_axes(ax, ctx, tf, name, proportion):
+    """Interaction plot: a line per variant across the cases of the grid, the mean (or the
+    proportion) with its interval."""
+    cases, variants = tf.get("cases") or [], tf.get("variants") or []
+    scale = 1.0 if proportion else ctx.gloss.scale(name)
+    for k, variant in enumerate(variants):
+        xs, ys, lo, hi = [], [], [], []
+        for i, case in enumerate(cases):
+            c = ctx.by_name(case, variant)
+            e = (c.p(name) if proportion else c.q(name)) if c else {}
+            y = e.get("fraction" if proportion else "mean")
+            ci = e.get("ci") or [None, None]
+            if not is_number(y):
+                continue
+            xs.append(i + (k - (len(variants) - 1) / 2) * 0.06)
+            ys.append(y * scale)
+            lo.append((y - ci[0]) * scale if is_number(ci[0]) else 0.0)
+            hi.append((ci[1] - y) * scale if is_number(ci[1]) else 0.0)
+        ax.errorbar(xs, ys, yerr=[lo, hi], fmt="o-", color=f"C{k % 10}", ms=5, capsize=4,
+                    lw=1.4, label=variant)
+    ax.set_xticks(range(len(cases)), [c.replace("_", " ") for c in cases])
+    ax.set_xlim(-0.4, len(cases) - 0.6)
+    ax.grid(alpha=0.3)
+    if proportion:
+        ax.set_ylim(-0.04, 1.04)
+        ax.axhline(0.5, color="0.6", lw=0.8, ls=":")
+        ax.set_ylabel("fraction of realisations [-]", fontsize=8)
+    else:
+        ax.set_ylabel(ctx.gloss.axis(name), fontsize=8)
+    ax.set_title(ctx.gloss.label(name), fontsize=9)
+
+
+def figure_two_factor(figs, ctx):
+    """Arrangement × interface: the mean initiation stress, the interface-first proportion and
+    the mean energy partition per arrangement, one line per interface variant."""
+    from matplotlib.lines import Line2D
+    tf = ctx.two_factor
+    shown = [("initiation_stress", False), ("interface_first", True),
+             ("energy_partition", False)]
+    fig, axes = panels(len(shown), width=3.5, height=3.0, cols=3)
+    for ax, (name, proportion) in zip(axes, shown):
+        two_factor_axes(ax, ctx, tf, name, proportion)
+    legend_below(fig, [Line2D([], [], color=f"C{k % 10}", marker="o", label=f"{v} interface")
+                       for k, v in enumerate(tf.get("variants") or [])])
+    fig.suptitle(f"Two factors: arrangement × interface (means and proportions with {ctx.pct} %"
+                 " intervals)", fontsize=10)
+    return figs.save(fig, "two_factor")
+
+
+def convergence_window(n, mean, low, high, rhw):
+    """The y-range of a convergence panel: the final interval widened by its width on both
+    sides, and the ±rhw band; the wide intervals of the first realisations are clipped."""
+    ok = np.isfinite(low) & np.isfinite(high)
+    if not ok.any():
+        ok = np.isfinite(mean)
+        if not ok.any():
+            return None
+        m = mean[ok][-1]
+        return m - abs(m) * 2 * rhw - 1e-12, m + abs(m) * 2 * rhw + 1e-12
+    lo, hi, m = low[ok][-1], high[ok][-1], mean[ok][-1]
+    width = max(hi - lo, abs(m) * rhw, 1e-12)
+    return min(lo - width, m * (1 - 1.5 * rhw)), max(hi + width, m * (1 + 1.5 * rhw))
+
+
+def figure_convergence(figs, ctx, name="initiation_stress", first=3):
+    """Running mean of a quantity against the number of realisations from n = `first`, with its
+    t-interval (/stats/.../convergence), the ±relative_half_width band around the final mean
+    and the realisations stats.json says that half-width needs; y clipped around the final
+    interval."""
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+    rhw = (ctx.doc.get("study") or {}).get("relative_half_width") or 0.05
+    scale = ctx.gloss.scale(name)
+    fig, axes = cell_panels(ctx)
+    for ax, c in zip(axes, ctx.cells):
+        conv = c.convergence.get(name) or {}
+        n = np.asarray(conv.get("n", []), dtype=float)
+        keep = n >= first
+        need = c.q(name).get("realisations_needed")
+        ax.set_title(f"{c.name}: needed {need if need is not None else '—'}, have "
+                     f"{int(n[-1]) if n.size else 0}", fontsize=8)
+        ax.set_xlabel("realisations [-]")
+        ax.set_ylabel(ctx.gloss.axis(name), fontsize=8)
+        if not keep.any():
+            no_data(ax, f"fewer than {first} values")
+            continue
+        n = n[keep]
+        mean, low, high = (np.asarray(conv[k], float)[keep] * scale
+                           for k in ("mean", "low", "high"))
+        window = convergence_window(n, mean, low, high, rhw)
+        if window is None:
+            no_data(ax, "no finite running mean")
+            continue
+        ax.fill_between(n, low, high, color="C0", alpha=0.25)
+        ax.plot(n, mean, "o-", color="C0", ms=3, lw=1.4)
+        final = mean[np.isfinite(mean)][-1]
+        ax.axhspan(final * (1 - rhw), final * (1 + rhw), color="C2", alpha=0.15)
+        ax.set_ylim(*window)
+        ax.set_xlim(first - 0.5, n[-1] + 0.5)
+        ax.grid(alpha=0.3)
+    legend_below(fig, [Line2D([], [], color="C0", marker="o", ms=3, label="running mean"),
+                       Patch(color="C0", alpha=0.25, label=f"its {ctx.pct} % t-interval"),
+                       Patch(color="C2", alpha=0.15,
+                             label=f"±{num(100 * rhw, '.3g')} % of the final mean")])
+    fig.suptitle(f"Convergence of the mean {ctx.gloss.label(name)} (from n = {first})",
+                 fontsize=10)
+    return figs.save(fig, f"convergence_{name}")
 
 
 def shared_inclusions(records, cell, tolerance=0.02):
@@ -532,13 +881,14 @@ def draw_circles(ax, xyr, **kw):
                                         offset_transform=ax.transData, **kw))
 
 
-def figure_damage_maps(figs, cells, records):
+def figure_damage_maps(figs, ctx, records):
     """Per cell, the fraction of realisations with a failed disk in each grid cell (/stats
     damage_map); fibre outlines only where every record of the cell has the same layout."""
-    fig, axes = panels(len(cells), width=4.2, height=3.9, layout="constrained")
+    from matplotlib.lines import Line2D
+    fig, axes = cell_panels(ctx, width=3.3, height=3.1)
     mesh, notes = None, {}
-    for ax, c in zip(axes, cells):
-        ax.set_title(c.name, fontsize=10)
+    for ax, c in zip(axes, ctx.cells):
+        ax.set_title(c.name, fontsize=9)
         ax.set_xlabel("x [µm]")
         ax.set_ylabel("y [µm]")
         d = c.damage
@@ -552,17 +902,18 @@ def figure_damage_maps(figs, cells, records):
         notes[c.name] = inc is not None
         if inc is not None:
             draw_circles(ax, inc, facecolors="none", edgecolors="C0", linewidths=1.0)
-            ax.plot([], [], color="C0", lw=1, label="fibres (same in every record)")
-            ax.legend(fontsize=7, loc="upper right")
         ax.set_xlim(d["x_nodes"][0] * UM, d["x_nodes"][-1] * UM)
         ax.set_ylim(d["y_nodes"][0] * UM, d["y_nodes"][-1] * UM)
     if mesh is not None:
         fig.colorbar(mesh, ax=axes, label="fraction of realisations failed", shrink=0.9)
-    fig.suptitle("Damage probability: where disks failed, over the realisations", fontsize=11)
+    if any(notes.values()):
+        legend_below(fig, [Line2D([], [], color="C0", lw=1,
+                                  label="fibres (the same in every record of the cell)")])
+    fig.suptitle("Damage probability: where disks failed, over the realisations", fontsize=10)
     return figs.save(fig, "damage_probability_maps"), notes
 
 
-def example_rows(cell, quantity="initiation_load"):
+def example_rows(cell, quantity="initiation_stress"):
     """Rows of the realisations table to show: the one nearest the median of the quantity,
     then the lowest; then every other row that ran (fallbacks when a record is unreadable)."""
     ran = np.flatnonzero(cell.ran)
@@ -579,12 +930,8 @@ def example_rows(cell, quantity="initiation_load"):
     return order
 
 
-def figure_crack_pattern(figs, cell, records, quantity="initiation_load"):
-    """One or two realisations of the cell (the median and the lowest initiation load):
-    matrix disks coloured by ⟨σ_h⟩₊ (MPa) at the frame before initiation, fibre disks grey,
-    disks failed at the final frame black, the main crack path and the initiation point."""
-    import matplotlib.pyplot as plt
-    from matplotlib.colors import Normalize
+def chosen_patterns(cell, records, quantity):
+    """Up to two (why, row, record data): the median and the lowest of the quantity."""
     chosen, seen = [], set()
     for why, row in example_rows(cell, quantity):
         if row in seen or len(chosen) == 2:
@@ -595,71 +942,133 @@ def figure_crack_pattern(figs, cell, records, quantity="initiation_load"):
         data = records.pattern(cell, row)
         if data is not None:
             chosen.append((why, row, data))
-    fig, axes = plt.subplots(1, max(1, len(chosen)), figsize=(5.2 * max(1, len(chosen)), 4.9),
+    return chosen
+
+
+def bond_segments(d, mask):
+    """Segments [bond, 2, 2] (µm) of the bonds selected by mask."""
+    pairs = np.asarray(d["bonds"]["pairs"])[mask]
+    xy = d["xy"] * UM
+    return np.stack([xy[pairs[:, 0]], xy[pairs[:, 1]]], axis=1) if len(pairs) else \
+        np.zeros((0, 2, 2))
+
+
+def draw_bonds(ax, d, width):
+    """Broken matrix (and fibre) bonds, damaged interface bonds (0 < D < 1) and broken
+    interface bonds, in the colours of `cdem run --png`; counts by kind."""
+    from matplotlib.collections import LineCollection
+    b = d.get("bonds")
+    if b is None:
+        return {}
+    family, state = np.asarray(b["family"]), np.asarray(b["state"])
+    damage = np.asarray(b["damage"], dtype=float)
+    interface = family == BOND_INTERFACE
+    kinds = {"crack": (~interface) & (state == 1),
+             "damaged": interface & (state == 0) & (damage > 0),
+             "debond": interface & (state == 1)}
+    for kind, lw in (("crack", width), ("damaged", 0.6 * width), ("debond", width)):
+        segs = bond_segments(d, kinds[kind])
+        if len(segs):
+            ax.add_collection(LineCollection(segs, colors=PICTURE[kind], linewidths=lw,
+                                             capstyle="round", zorder=3))
+    return {k: int(m.sum()) for k, m in kinds.items()}
+
+
+def draw_disks(ax, d, norm):
+    """Matrix disks coloured by ⟨σ_h⟩₊ (MPa), fibre disks grey, failed disks black."""
+    from matplotlib.collections import EllipseCollection
+    xy, diam = d["xy"] * UM, 2 * d["radius"] * UM
+    failed = d["failed"]
+    matrix = (d["species"] != 1) & ~failed
+    fibre = (d["species"] == 1) & ~failed
+    coll = EllipseCollection(diam[matrix], diam[matrix], np.zeros(matrix.sum()), units="xy",
+                             offsets=xy[matrix], offset_transform=ax.transData,
+                             cmap="viridis", norm=norm, linewidths=0)
+    coll.set_array(d["stress"][matrix] * MPA)
+    ax.add_collection(coll)
+    for mask, colour in ((fibre, PICTURE["fibre_disk"]), (failed, PICTURE["failed_disk"])):
+        ax.add_collection(EllipseCollection(diam[mask], diam[mask], np.zeros(mask.sum()),
+                                            units="xy", offsets=xy[mask],
+                                            offset_transform=ax.transData,
+                                            facecolors=colour, linewidths=0))
+    if len(d["inclusions"]):
+        draw_circles(ax, d["inclusions"], facecolors="none",
+                     edgecolors=PICTURE["fibre_outline"], linewidths=0.7)
+    return coll
+
+
+def pattern_legend(fig):
+    from matplotlib.lines import Line2D
+    h = [Line2D([], [], color=PICTURE["crack_path"], lw=1.6, label="main crack path"),
+         Line2D([], [], marker="*", ms=11, color="white", mec="k", ls="none",
+                label="main crack origin"),
+         Line2D([], [], color=PICTURE["crack"], lw=2.5, label="broken matrix bonds"),
+         Line2D([], [], color=PICTURE["debond"], lw=2.5,
+                label="debonded (broken interface bonds)"),
+         Line2D([], [], color=PICTURE["damaged"], lw=1.5,
+                label="damaged interface bonds (0 < D < 1)"),
+         Line2D([], [], marker="o", ms=7, color="k", ls="none", label="failed disks"),
+         Line2D([], [], marker="o", ms=7, color=PICTURE["fibre_disk"], ls="none",
+                label="fibre disks")]
+    legend_below(fig, h, cols=3)
+
+
+def pattern_title(ctx, cell, row, label, quantity):
+    g = ctx.gloss
+    v = cell.column(quantity)
+    real = cell.column("realisation")
+    ident = int(real[row]) if real.size > row and np.isfinite(real[row]) else row
+    value = v[row] if v.size > row else math.nan
+    if label == "other" or not np.isfinite(value):
+        return ident, f"realisation {ident} (no {g.label(quantity)})"
+    return ident, (f"realisation {ident}: {label} {g.label(quantity)},"
+                   f" {num(value * g.scale(quantity))} {g.unit(quantity)}")
+
+
+def figure_crack_pattern(figs, ctx, cell, records, quantity="initiation_stress"):
+    """One or two realisations of the cell (the median and the lowest initiation stress):
+    matrix disks coloured by ⟨σ_h⟩₊ (MPa) at the frame before initiation, fibre disks grey,
+    disks failed at the final frame black, broken matrix bonds, damaged and broken interface
+    bonds at the final frame, the main crack path and its origin."""
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import Normalize
+    chosen = chosen_patterns(cell, records, quantity)
+    fig, axes = plt.subplots(1, max(1, len(chosen)), figsize=(4.0 * max(1, len(chosen)), 4.1),
                              squeeze=False, layout="constrained")
     axes = list(axes.ravel())
+    fig.suptitle(f"Crack pattern: {cell.name}", fontsize=10)
     if not chosen:
         no_data(axes[0], "no readable record of a realisation that ran")
-        axes[0].set_xlabel("x [µm]")
-        axes[0].set_ylabel("y [µm]")
-        fig.suptitle(f"Crack pattern: {cell.name}", fontsize=11)
         return figs.save(fig, f"crack_pattern_{cell.slug}"), []
     stress = np.concatenate([d["stress"][(d["species"] == 0)] for _, _, d in chosen])
     vmax = np.quantile(stress, 0.99) * MPA if stress.size else 1.0
     norm = Normalize(0, vmax if vmax > 0 else 1.0)
-    from matplotlib.collections import EllipseCollection
-    shown = []
-    coll = None
+    shown, coll = [], None
     for ax, (label, row, d) in zip(axes, chosen):
-        xy, diam = d["xy"] * UM, 2 * d["radius"] * UM
-        matrix = (d["species"] != 1) & ~d["failed"]
-        fibre = (d["species"] == 1) & ~d["failed"]
-        failed = d["failed"]
-        coll = EllipseCollection(diam[matrix], diam[matrix], np.zeros(matrix.sum()), units="xy",
-                                 offsets=xy[matrix], offset_transform=ax.transData,
-                                 cmap="viridis", norm=norm, linewidths=0)
-        coll.set_array(d["stress"][matrix] * MPA)
-        ax.add_collection(coll)
-        for mask, colour in ((fibre, "0.72"), (failed, "k")):
-            ax.add_collection(EllipseCollection(diam[mask], diam[mask], np.zeros(mask.sum()),
-                                                units="xy", offsets=xy[mask],
-                                                offset_transform=ax.transData,
-                                                facecolors=colour, linewidths=0))
+        box = d["box"] * UM
+        coll = draw_disks(ax, d, norm)
+        # bonds about 0.6 of a mean disk radius wide, as in `cdem run --png`
+        width = float(np.clip(0.6 * np.mean(d["radius"]) * UM * 3.2 * 72 / box[0], 0.5, 3.0))
+        counts = draw_bonds(ax, d, width)
         path = cell.paths.get(row)
         if path is not None and len(path):
-            ax.plot(path[:, 0] * UM, path[:, 1] * UM, color="C3", lw=1.6, label="main crack")
+            ax.plot(path[:, 0] * UM, path[:, 1] * UM, color=PICTURE["crack_path"],
+                    lw=max(1.0, 0.5 * width), zorder=4)
         ix, iy = cell.column("initiation_x"), cell.column("initiation_y")
         if ix.size > row and np.isfinite(ix[row]) and np.isfinite(iy[row]):
-            ax.plot(ix[row] * UM, iy[row] * UM, marker="*", ms=12, color="C1", mec="k",
-                    ls="none", label="initiation")
-        box = d["box"] * UM
+            ax.plot(ix[row] * UM, iy[row] * UM, marker="*", ms=12, color="white", mec="k",
+                    ls="none", zorder=5)
         ax.set_xlim(0, box[0])
         ax.set_ylim(0, box[1])
         ax.set_aspect("equal")
         ax.set_xlabel("x [µm]")
         ax.set_ylabel("y [µm]")
-        load = cell.column(quantity)
-        real = cell.column("realisation")
-        ident = int(real[row]) if real.size > row and np.isfinite(real[row]) else row
-        value = load[row] if load.size > row else math.nan
-        if label == "other" or not np.isfinite(value):
-            ax.set_title(f"realisation {ident} (no {LABELS[quantity]})", fontsize=9)
-        else:
-            ax.set_title(f"realisation {ident} ({label} {LABELS[quantity]}, {kn(value)} kN)",
-                         fontsize=9)
-        shown.append((ident, label, records.path(cell, row), d["frame"]))
+        ident, title = pattern_title(ctx, cell, row, label, quantity)
+        ax.set_title(title, fontsize=8)
+        shown.append((ident, label, records.path(cell, row), d["frame"], counts))
     fig.colorbar(coll, ax=axes, label=SIGMA + f" at frame {chosen[0][2]['frame']} [MPa]",
                  shrink=0.85)
-    from matplotlib.lines import Line2D
-    handles = [Line2D([], [], color="C3", lw=1.6, label="main crack"),
-               Line2D([], [], marker="*", ms=11, color="C1", mec="k", ls="none",
-                      label="initiation"),
-               Line2D([], [], marker="o", ms=8, color="0.72", ls="none", label="fibre disks"),
-               Line2D([], [], marker="o", ms=8, color="k", ls="none",
-                      label="disks failed by the final frame")]
-    axes[0].legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncols=2,
-                   fontsize=7, frameon=False)
-    fig.suptitle(f"Crack pattern: {cell.name}", fontsize=11)
+    pattern_legend(fig)
     return figs.save(fig, f"crack_pattern_{cell.slug}"), shown
 
 
@@ -670,132 +1079,638 @@ def thin(x, y, points=400):
     return np.column_stack([x[idx], y[idx]])
 
 
-def figure_envelopes(figs, cells, max_curves=300):
-    """Load (kN) against displacement (µm) per cell: every realisation's curve as a thin line,
-    the median and the 5–95 % band of /stats/.../envelope."""
+def mean_area(cell):
+    """The mean nominal area [m²] of the cell's realisations and their largest relative
+    deviation from it; (None, 0) without areas."""
+    a = cell.values("nominal_area")
+    a = a[a > 0]
+    if a.size == 0:
+        return None, 0.0
+    m = float(a.mean())
+    return m, float(np.abs(a - m).max() / m)
+
+
+def figure_envelopes(figs, ctx, max_curves=300):
+    """Load (kN; the mean of the two edges' reactions) against displacement (µm) per cell:
+    every realisation's curve as a thin line, the median and the 5–95 % band of /stats/.../
+    envelope; a nominal-stress axis (MPa) by the cell's mean nominal area. Returns the files
+    and the largest deviation of a realisation's area from its cell's mean."""
     from matplotlib.collections import LineCollection
-    fig, axes = panels(len(cells), sharex=True, sharey=True)
-    for ax, c in zip(axes, cells):
-        ax.set_title(c.name, fontsize=10)
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+    fig, axes = cell_panels(ctx, sharex=True, sharey=True)
+    deviation = 0.0
+    for ax, c in zip(axes, ctx.cells):
+        ax.set_title(c.name, fontsize=9)
         ax.set_xlabel("displacement [µm]")
         ax.set_ylabel("load [kN]")
         curves = c.curves[:max_curves]
         if curves:
             segs = [thin(x * UM, y * KN) for x, y in curves]
             ax.add_collection(LineCollection(segs, colors="0.55", linewidths=0.5, alpha=0.6))
-            more = f" ({max_curves} of {len(c.curves)})" if len(c.curves) > max_curves else ""
-            ax.plot([], [], color="0.55", lw=0.5, label=f"realisations{more}")
             ax.autoscale_view()
         e = c.envelope
         if e and len(e.get("displacement", [])):
             u = np.asarray(e["displacement"], float) * UM
             ax.fill_between(u, np.asarray(e["low"], float) * KN,
-                            np.asarray(e["high"], float) * KN, color="C0", alpha=0.3,
-                            label="5–95 % band")
-            ax.plot(u, np.asarray(e["median"], float) * KN, color="C0", lw=2, label="median")
+                            np.asarray(e["high"], float) * KN, color="C0", alpha=0.3)
+            ax.plot(u, np.asarray(e["median"], float) * KN, color="C0", lw=2)
         if not curves and not (e and len(e.get("displacement", []))):
             no_data(ax, "no curve")
             continue
-        ax.legend(fontsize=7, loc="lower center")
+        area, dev = mean_area(c)
+        deviation = max(deviation, dev)
+        if area:
+            sec = ax.secondary_yaxis("right", functions=(lambda y, a=area: y / KN / a * MPA,
+                                                         lambda s, a=area: s / MPA * a * KN))
+            sec.set_ylabel("nominal stress [MPa]", fontsize=8)
         ax.grid(alpha=0.3)
-    fig.suptitle("Load–displacement curves and their envelope", fontsize=11)
-    return figs.save(fig, "load_displacement_envelopes")
+    legend_below(fig, [Line2D([], [], color="0.55", lw=0.6, label="realisations"),
+                       Line2D([], [], color="C0", lw=2, label="median (stats envelope)"),
+                       Patch(color="C0", alpha=0.3, label="5–95 % band")])
+    fig.suptitle("Load–displacement curves (mean of the two edges' reactions) and their "
+                 "envelope", fontsize=10)
+    return figs.save(fig, "load_displacement_envelopes"), deviation
 
 
-def figure_rose(figs, cells, quantity, period, stem, title, bin_width=10.0):
-    """Rose (polar histogram) of an angle per cell with the mean direction and mean resultant
-    length of stats.json's circular statistics. Axial data (period 180°: a crack's orientation,
-    θ ≡ θ + 180°) are drawn twice, at θ and θ + 180°; directions (period 360°: the polar angle
-    of the initiation site on its inclusion) once. Angles are counter-clockwise from the load
-    axis (0°)."""
+def figure_rose(figs, ctx, name="main_crack_orientation", bin_width=10.0):
+    """Rose (polar histogram) of the main crack's orientation per cell, axial data (θ ≡ θ +
+    180°, drawn at both), with the mean direction and mean resultant length of stats.json's
+    circular statistics; angles counter-clockwise from the load axis (0°)."""
     import matplotlib.pyplot as plt
-    cols = max(1, min(3, len(cells)))
-    rows = math.ceil(len(cells) / cols)
-    fig = plt.figure(figsize=(3.9 * cols, 3.9 * rows), layout="tight")
+    cols = max(1, min(3, len(ctx.cells)))
+    rows = math.ceil(len(ctx.cells) / cols)
+    fig = plt.figure(figsize=(3.0 * cols, 3.1 * rows), layout="constrained")
     edges = np.radians(np.arange(0, 360 + bin_width, bin_width))
-    for i, c in enumerate(cells):
+    for i, c in enumerate(ctx.cells):
         ax = fig.add_subplot(rows, cols, i + 1, projection="polar")
-        v = c.values(quantity)
-        a = ((c.entry.get("angles") or {}).get(quantity) or {})
-        ax.set_title(f"{c.name}\nmean {num(a.get('mean_direction'), 3)}°, "
-                     f"$\\bar{{R}}$ = {num(a.get('resultant_length'), 3)}, n = {v.size}",
+        v = c.values(name)
+        a = ((c.entry.get("angles") or {}).get(name) or {})
+        ax.set_title(f"{c.name}\nmean {num(a.get('mean_direction'), '.3g')}°, "
+                     f"$\\bar{{R}}$ = {num(a.get('resultant_length'), '.2f')}, n = {v.size}",
                      fontsize=8)
         if v.size == 0:
             ax.set_yticks([])
             ax.text(0, 0, "no angle", ha="center", va="center", color="0.4")
             continue
-        if period == 180.0:
-            theta = np.radians(np.concatenate([v % 180, v % 180 + 180]))
-        else:
-            theta = np.radians(v % 360)
+        theta = np.radians(np.concatenate([v % 180, v % 180 + 180]))
         counts, _ = np.histogram(theta, bins=edges)
-        ax.bar(edges[:-1], counts, width=np.radians(bin_width), align="edge", color="C0",
-               alpha=0.7, edgecolor="white")
+        ax.bar(edges[:-1], counts, width=np.radians(bin_width), align="edge",
+               color=ctx.colour(c), alpha=0.7, edgecolor="white")
         md = a.get("mean_direction")
-        if md is not None:
-            top = max(counts.max(), 1)
-            for t in ((md, md + 180) if period == 180.0 else (md,)):
-                ax.plot([np.radians(t)] * 2, [0, top * a.get("resultant_length", 1.0)],
-                        color="C3", lw=1.8)
+        if is_number(md):
+            top = max(counts.max(), 1) * (a.get("resultant_length") or 1.0)
+            for t in (md, md + 180):
+                ax.plot([np.radians(t)] * 2, [0, top], color="k", lw=1.8)
         ax.set_yticklabels([])
         ax.tick_params(labelsize=7)
-    fig.suptitle(title, fontsize=11)
-    return figs.save(fig, stem)
+    fig.suptitle("Main crack orientation (degrees from the load axis; axial data)",
+                 fontsize=10)
+    return figs.save(fig, "rose_main_crack_orientation")
 
 
-def figure_tortuosity(figs, cells):
-    """Histogram of the main crack's tortuosity (polyline length / end-to-end distance) per
-    cell, with its median."""
-    fig, axes = panels(len(cells), sharex=True)
-    allv = np.concatenate([c.values("main_crack_tortuosity") for c in cells] + [np.array([])])
-    allv = allv[np.isfinite(allv)]
+def figure_tortuosity(figs, ctx, name="main_crack_tortuosity"):
+    """Histogram of the main crack's tortuosity per cell, with its median in the title."""
+    fig, axes = cell_panels(ctx, sharex=True)
+    allv = np.concatenate([c.values(name) for c in ctx.cells] + [np.array([])])
     hi = max(float(allv.max()) if allv.size else 2.0, 1.05)
-    for ax, c in zip(axes, cells):
-        v = c.values("main_crack_tortuosity")
-        v = v[np.isfinite(v)]
-        ax.set_title(f"{c.name} (n = {v.size})", fontsize=10)
-        ax.set_xlabel("main crack tortuosity [-]")
+    for ax, c in zip(axes, ctx.cells):
+        v = c.values(name)
+        med = c.q(name).get("median")
+        ax.set_title(f"{c.name} (n = {v.size}), median {num(med, '.3g')}", fontsize=8)
+        ax.set_xlabel(ctx.gloss.axis(name))
         ax.set_ylabel("realisations")
+        counts_axis(ax)
         if v.size == 0:
             no_data(ax, "no crack")
             continue
-        bins = int(np.clip(math.ceil(2 * v.size ** (1 / 3)), 3, 30))
-        ax.hist(v, bins=np.linspace(1.0, hi * 1.02, bins + 1), color="C2", alpha=0.6,
+        ax.hist(v, bins=np.linspace(1.0, hi * 1.02, 16), color=ctx.colour(c), alpha=0.6,
                 edgecolor="white")
-        ax.axvline(float(np.median(v)), color="k", ls="--", lw=1,
-                   label=f"median {num(float(np.median(v)), 3)}")
-        ax.legend(fontsize=7)
-    fig.suptitle("Tortuosity of the main crack per cell (1: straight)", fontsize=11)
+        if is_number(med):
+            ax.axvline(med, color="k", ls="--", lw=1)
+    fig.suptitle("Tortuosity of the main crack per cell (1: straight; dashed: median)",
+                 fontsize=10)
     return figs.save(fig, "histogram_main_crack_tortuosity")
 
 
-# ---------------------------------------------------------------- HTML
+# ---------------------------------------------------------------- numbers cited in the text
+
+
+class Cite:
+    """Writes a number of stats.json into the page as <span class="num"> with the JSON pointer
+    it comes from, the scale and the format it is shown with: the text is
+    format(value × scale, format), '—' for null. Every name cited is remembered for the
+    glossary."""
+
+    def __init__(self, doc, alpha):
+        self.doc, self.alpha = doc, alpha
+
+    def value(self, parts):
+        v = self.doc
+        for p in parts:
+            if isinstance(v, list) and isinstance(p, int) and 0 <= p < len(v):
+                v = v[p]
+            elif isinstance(v, dict) and p in v:
+                v = v[p]
+            else:
+                return None
+        return v
+
+    def __call__(self, parts, scale=1.0, fmt=None):
+        v = self.value(parts)
+        where = esc(pointer(*parts))
+        if not is_number(v):
+            return f'<span class="num" data-json="{where}">—</span>'
+        x = v * scale if scale != 1.0 else v
+        fmt = fmt or ("d" if isinstance(x, int) else shown_format(x))
+        scaled = f' data-scale="{scale!r}"' if scale != 1.0 else ""
+        return (f'<span class="num" data-json="{where}"{scaled} data-format="{fmt}">'
+                f"{esc(format(x, fmt))}</span>")
+
+    def flag(self, parts, yes, no):
+        """A boolean of stats.json as one of two texts (<span class="flag" data-json>)."""
+        v = self.value(parts)
+        text = "—" if not isinstance(v, bool) else (yes if v else no)
+        return (f'<span class="flag" data-json="{esc(pointer(*parts))}" data-true="{esc(yes)}"'
+                f' data-false="{esc(no)}">{esc(text)}</span>')
+
+    def p(self, parts):
+        """A p-value, with the digits that keep it on its side of the significance level."""
+        v = self.value(parts)
+        return self(parts, fmt=p_format(v, self.alpha) if is_number(v) else None)
+
+
+def value_format(ctx, name, x):
+    """The format of a quantity's value in sentences: fractions with two decimals, else one
+    decimal from 100 up and three significant digits below, as fixed decimals (an interval
+    written with its mean's format keeps its trailing zeros: [1.38, 2.00])."""
+    if (ctx.gloss.quantities.get(name) or {}).get("unit") == "1":
+        return ".2f"
+    if not is_number(x) or x == 0:
+        return ".2f"
+    if abs(x) >= 100:
+        return ".1f"
+    return f".{min(6, max(0, 2 - math.floor(math.log10(abs(x)))))}f"
+
+
+def term(ctx, name, text=None):
+    """A link to the glossary's entry of a quantity or proportion."""
+    ctx.show([name])
+    return f'<a class="term" href="#glossary-{esc(name)}">{esc(text or ctx.gloss.label(name))}</a>'
+
+
+def pretty(name):
+    return name.replace("_", " ")
+
+
+def mean_text(ctx, cell, name):
+    """'X unit [lo, hi]' of a quantity's mean and interval ('(n = k)' after it when fewer
+    realisations than the cell's have a value), or None when none has one."""
+    q = cell.q(name)
+    if not q or not q.get("n"):
+        return None
+    s, u = ctx.gloss.scale(name), ctx.gloss.unit(name)
+    base = ("cases", cell.index, "quantities", name)
+    fmt = value_format(ctx, name, q["mean"] * s if is_number(q.get("mean")) else None)
+    cite = ctx.cite
+    unit = "" if not u else ("°" if u == "°" else " " + esc(u))
+    n = f" (n = {cite(base + ('n',))})" if q.get("n") != cell.entry.get("n") else ""
+    if not all(map(is_number, q.get("ci") or [None, None])):
+        return (f"{cite(base + ('mean',), s, fmt)}{unit} (n = {cite(base + ('n',))}: no "
+                "interval below 3 values)")
+    return (f"{cite(base + ('mean',), s, fmt)}{unit} [{cite(base + ('ci', 0), s, fmt)}, "
+            f"{cite(base + ('ci', 1), s, fmt)}]{n}")
+
+
+def proportion_text(ctx, cell, name):
+    """'k/n (f [lo, hi])' of a proportion with its Wilson interval, or None when n = 0."""
+    p = cell.p(name)
+    if not p or not p.get("n"):
+        return None
+    base = ("cases", cell.index, "proportions", name)
+    cite = ctx.cite
+    return (f"{cite(base + ('k',))}/{cite(base + ('n',))} ({cite(base + ('fraction',), fmt='.2f')}"
+            f" [{cite(base + ('ci', 0), fmt='.2f')}, {cite(base + ('ci', 1), fmt='.2f')}])")
+
+
+def majority(p):
+    """'most' when the proportion's interval lies above one half, 'few' below, else None."""
+    lo, hi = (p.get("ci") or [None, None])[:2]
+    if is_number(lo) and lo > 0.5:
+        return "most"
+    if is_number(hi) and hi < 0.5:
+        return "few"
+    return None
+
+
+def first_mechanism_verdict(p):
+    return {"most": "interface damage first in most realisations",
+            "few": "matrix failure first in most realisations",
+            None: "no clear majority"}[majority(p)]
+
+
+def mechanism_sentences(ctx, cell):
+    """Initiation, the first mechanism and what dissipates most."""
+    out = []
+    init = mean_text(ctx, cell, "initiation_stress")
+    out.append(f"{term(ctx, 'initiation_stress', 'Initiation')} at {init} (nominal stress)."
+               if init else f"No realisation has a {term(ctx, 'initiation_stress')}.")
+    first = proportion_text(ctx, cell, "interface_first")
+    if first:
+        out.append(f"{term(ctx, 'interface_first', 'Interface damage first')} in {first}: "
+                   f"{first_mechanism_verdict(cell.p('interface_first'))}.")
+    part = mean_text(ctx, cell, "energy_partition")
+    most = proportion_text(ctx, cell, "debonding_dissipates_most")
+    if part:
+        most = f"; {term(ctx, 'debonding_dissipates_most')} in {most}" if most else ""
+        out.append(f"The interfaces take {part} of the work of fracture "
+                   f"({term(ctx, 'energy_partition', 'energy partition')}){most}.")
+    return out
+
+
+def path_sentences(ctx, cell):
+    """The debonded fraction, the main crack along the interfaces and where it starts."""
+    out = []
+    end = mean_text(ctx, cell, "debonded_fraction_at_end")
+    if end:
+        out.append(f"At the end {end} of the interface bonds are broken "
+                   f"({term(ctx, 'debonded_fraction_at_end', 'debonded fraction')}).")
+    along = mean_text(ctx, cell, "main_crack_interface_fraction")
+    linked = mean_text(ctx, cell, "main_crack_fibres")
+    parts = ([f"{along} of its length "
+              f"{term(ctx, 'main_crack_interface_fraction', 'along interfaces')}"] if along
+             else []) + \
+        ([f"{term(ctx, 'main_crack_fibres', 'links')} {linked} fibres"] if linked else [])
+    if parts:
+        out.append("The main crack runs " + " and ".join(parts) + ".")
+    near = proportion_text(ctx, cell, "initiation_near_equator")
+    angle = mean_text(ctx, cell, "initiation_angle")
+    if near:
+        angle = (f"; mean {term(ctx, 'initiation_angle', 'initiation angle')} {angle}"
+                 if angle else "")
+        out.append(f"It {term(ctx, 'initiation_near_equator', 'starts near the equator')} "
+                   f"(≥ {num(equator_threshold(ctx), '.3g')}°) in {near}{angle}.")
+    return out
+
+
+def cell_summary(ctx, cell):
+    """The sentences of one cell: initiation, first mechanism, dissipation, crack path."""
+    return " ".join(mechanism_sentences(ctx, cell) + path_sentences(ctx, cell))
+
+
+def in_short(ctx):
+    """The first lines of the summary: where each mechanism comes first, and dissipates most."""
+    groups = {"most": [], "few": [], None: []}
+    dissipation = {"most": [], "few": [], None: []}
+    for c in ctx.cells:
+        if c.p("interface_first").get("n"):
+            groups[majority(c.p("interface_first"))].append(c.name)
+        if c.p("debonding_dissipates_most").get("n"):
+            dissipation[majority(c.p("debonding_dissipates_most"))].append(c.name)
+    names = lambda xs: ", ".join(f"<b>{esc(x)}</b>" for x in xs) or "none"  # noqa: E731
+    items = [f"Interface damage first in most realisations: {names(groups['most'])}; matrix "
+             f"failure first in most: {names(groups['few'])}; no clear majority: "
+             f"{names(groups[None])} (by the Wilson interval of the "
+             f"{term(ctx, 'interface_first', 'interface-first')} proportion against one half).",
+             f"Debonding dissipates most of the work of fracture in most realisations: "
+             f"{names(dissipation['most'])}; the matrix in most: {names(dissipation['few'])};"
+             f" no clear majority: {names(dissipation[None])} (the "
+             f"{term(ctx, 'debonding_dissipates_most')} proportion)."]
+    return items
+
+
+# ---------------------------------------------------------------- comparisons in sentences
+
+
+def side_names(comp):
+    """How a pair's two sides differ: the arrangements (one interface) or the interfaces."""
+    a, b = comp["a"], comp["b"]
+    if a["variant"] == b["variant"]:
+        return pretty(a["case"]), pretty(b["case"]), f"{a['variant']} interface"
+    return f"{a['variant']}", f"{b['variant']}", pretty(a["case"])
+
+
+def verdict(ctx, p, direction, a_name, more="higher", less="lower"):
+    if not is_number(p):
+        return "not tested (too few values)"
+    if p >= ctx.alpha:
+        return "no significant difference"
+    return f"{more if direction > 0 else less} for {esc(a_name)}"
+
+
+def quantity_difference(ctx, i, comp):
+    """A compared quantity of two cells: the means, the verdict and its test and effect size."""
+    name, cite = comp["quantity"], ctx.cite
+    s, u = ctx.gloss.scale(name), ctx.gloss.unit(name)
+    base = ("comparisons", i)
+    x = comp.get("mean_a")
+    fmt = value_format(ctx, name, x * s if is_number(x) else None)
+    means = (f"{cite(base + ('mean_a',), s, fmt)} vs {cite(base + ('mean_b',), s, fmt)}"
+             f"{' ' + esc(u) if u else ''}")
+    wx, mw = comp.get("wilcoxon") or {}, comp.get("mann_whitney") or {}
+    a_name = side_names(comp)[0]
+    mean_difference = (comp.get("mean_a") or 0) - (comp.get("mean_b") or 0)
+    if is_number(wx.get("p")):
+        d = wx.get("median_difference")
+        direction = d if is_number(d) and d != 0 else mean_difference
+        r = cite(base + ("wilcoxon", "matched_rank_biserial"), fmt=".2f")
+        test = (f"paired Wilcoxon p = {cite.p(base + ('wilcoxon', 'p'))}, matched "
+                f"rank-biserial r = {r}")
+        p = wx["p"]
+    elif is_number(mw.get("p")):
+        direction = mean_difference
+        test = (f"Mann–Whitney p = {cite.p(base + ('mann_whitney', 'p'))}, "
+                f"Cohen's d = {cite(base + ('cohen_d',), fmt='.2f')}")
+        p = mw["p"]
+    else:
+        return f"{term(ctx, name)} {means}: not tested (too few values)"
+    return f"{term(ctx, name)} {means}: {verdict(ctx, p, direction, a_name)} ({test})"
+
+
+def proportion_difference(ctx, i, comp):
+    """A proportion of two cells: k/n of each, the verdict, Fisher's or McNemar's p."""
+    name, cite = comp["proportion"], ctx.cite
+    base = ("proportion_comparisons", i)
+    counts = (f"{cite(base + ('k_a',))}/{cite(base + ('n_a',))} vs "
+              f"{cite(base + ('k_b',))}/{cite(base + ('n_b',))}")
+    paired = comp.get("paired") or {}
+    if is_number(paired.get("mcnemar_p")):
+        p = paired["mcnemar_p"]
+        test = (f"McNemar p = {cite.p(base + ('paired', 'mcnemar_p'))}, "
+                f"{cite(base + ('paired', 'only_a'))} vs {cite(base + ('paired', 'only_b'))}"
+                " discordant pairs")
+    else:
+        p = (comp.get("fisher") or {}).get("p")
+        test = (f"Fisher p = {cite.p(base + ('fisher', 'p'))}"
+                f", difference {cite(base + ('difference',), fmt='+.2f')}")
+    d = comp.get("difference")
+    v = verdict(ctx, p, d if is_number(d) else 0, side_names(comp)[0], "more often",
+                "less often")
+    return f"{term(ctx, name)} {counts}: {v} ({test})"
+
+
+def comparison_pairs(doc):
+    """Per pair of cells compared (in stats.json's order): the indices of its comparisons of
+    the summary's quantities and proportions."""
+    pairs = {}
+    for key, kind in (("comparisons", "quantity"), ("proportion_comparisons", "proportion")):
+        for i, comp in enumerate(doc.get(key) or []):
+            if comp.get(kind) not in SUMMARY_COMPARED:
+                continue
+            a, b = comp.get("a") or {}, comp.get("b") or {}
+            k = (a.get("case"), a.get("variant"), b.get("case"), b.get("variant"))
+            pairs.setdefault(k, {})[comp[kind]] = (key, i, comp)
+    return pairs
+
+
+def pair_sentence(ctx, found):
+    a_name, b_name, within = side_names(next(iter(found.values()))[2])
+    parts = []
+    for name in SUMMARY_COMPARED:
+        if name in found:
+            key, i, comp = found[name]
+            parts.append(quantity_difference(ctx, i, comp) if key == "comparisons"
+                         else proportion_difference(ctx, i, comp))
+    return (f"<b>{esc(a_name)} vs {esc(b_name)}</b> ({esc(within)}): " + "; ".join(parts)
+            + ".")
+
+
+def differences(ctx):
+    """The list items of the comparisons: arrangements first (one interface), then
+    interfaces (one arrangement)."""
+    pairs = comparison_pairs(ctx.doc)
+    arrangements = [f for k, f in pairs.items() if k[1] == k[3]]
+    interfaces = [f for k, f in pairs.items() if k[0] == k[2]]
+    return ([pair_sentence(ctx, f) for f in arrangements],
+            [pair_sentence(ctx, f) for f in interfaces])
+
+
+def switch_items(ctx, tf):
+    """Per pair of variants: does it switch the first mechanism in every arrangement, and in
+    which."""
+    cite, items = ctx.cite, []
+    mechanism = tf.get("mechanism") or []
+    for j, e in enumerate(tf.get("switches_in_every_case") or []):
+        va, vb = e.get("variant_a"), e.get("variant_b")
+        per_case = []
+        for i, m in enumerate(mechanism):
+            if m.get("variant_a") != va or m.get("variant_b") != vb:
+                continue
+            base = ("two_factor", "mechanism", i)
+            per_case.append(
+                f"{esc(pretty(m.get('case', '?')))}: interface first "
+                f"{cite(base + ('interface_first_a',), fmt='.2f')} → "
+                f"{cite(base + ('interface_first_b',), fmt='.2f')}, "
+                f"{'McNemar' if m.get('test') == 'mcnemar' else 'Fisher'} p = "
+                f"{cite.p(base + ('p',))}: "
+                + cite.flag(base + ("switches",), "switches", "does not switch"))
+        verb = cite.flag(("two_factor", "switches_in_every_case", j, "holds"), "switches",
+                         "does not switch")
+        items.append(f"<b>{esc(va)} → {esc(vb)} interface {verb} the first mechanism in every "
+                     "arrangement</b>: " + "; ".join(per_case) + ".")
+    return items
+
+
+def median_differences(ctx, base, it):
+    """'case x unit, ...': an interaction's median paired difference per arrangement."""
+    name = it.get("quantity")
+    s, u = ctx.gloss.scale(name), ctx.gloss.unit(name)
+    out = []
+    for k, c in enumerate(it.get("cases") or []):
+        d = c.get("median_difference")
+        fmt = value_format(ctx, name, d * s if is_number(d) else None)
+        out.append(f"{esc(pretty(c.get('case', '?')))} "
+                   f"{ctx.cite(base + ('cases', k, 'median_difference'), s, fmt)}"
+                   f"{' ' + esc(u) if u else ''}")
+    return ", ".join(out)
+
+
+def interaction_items(ctx, tf):
+    """The significant interactions (Kruskal–Wallis across arrangements of the paired
+    differences), and the summary quantities without one."""
+    cite = ctx.cite
+    inter = tf.get("interactions") or []
+    if not inter:
+        return ["No interaction test: the variants did not run on the same packings, so there "
+                "are no per-realisation differences to compare across arrangements."]
+    significant, others = [], []
+    names = {it.get("quantity") for it in inter}
+    for i, it in enumerate(inter):
+        p = (it.get("kruskal") or {}).get("p")
+        name = it.get("quantity")
+        if name.endswith("_load") and name[:-len("_load")] + "_stress" in names:
+            continue  # the load is the stress times the nominal area: said once, as a stress
+        base = ("two_factor", "interactions", i)
+        ptext = cite.p(base + ("kruskal", "p"))
+        if is_number(p) and p < ctx.alpha:
+            medians = median_differences(ctx, base, it)
+            significant.append(
+                f"{term(ctx, name)} (Kruskal–Wallis p = {ptext}, H = "
+                f"{cite(base + ('kruskal', 'H'), fmt='.3g')}; median {esc(it.get('variant_a'))}"
+                f" − {esc(it.get('variant_b'))} per arrangement: {medians})")
+        elif name in SUMMARY_COMPARED:
+            others.append(f"{term(ctx, name)} (p = {ptext})")
+    out = []
+    if significant:
+        out.append("The interface's effect differs significantly between the arrangements "
+                   f"(p &lt; {num(ctx.alpha, '.3g')}) for: " + "; ".join(significant) + ".")
+    else:
+        out.append(f"No interaction is significant at p &lt; {num(ctx.alpha, '.3g')}: the "
+                   "interface's effect is alike across arrangements for every compared "
+                   "quantity.")
+    if others:
+        out.append("No significant interaction for " + ", ".join(others) + ".")
+    return out
+
+
+def cell_title(ctx, cell):
+    """'dense array, weak interface'; the arrangement alone in a study without variants."""
+    if len(ctx.variants) == 1 and cell.variant == "default":
+        return pretty(cell.case)
+    return f"{pretty(cell.case)}, {cell.variant} interface"
+
+
+def summary_section(ctx):
+    """The answers first: per cell, the comparisons, the two-factor verdict."""
+    h = ['<section id="summary"><h2>Summary: what the study finds</h2>']
+    h.append(f"<p>Values are means over the realisations that ran, in brackets their {ctx.pct} %"
+             f" bootstrap interval; proportions are k/n realisations with the fraction and its "
+             f"{ctx.pct} % Wilson interval. A difference is called significant when its test's "
+             f"p is below {num(ctx.alpha, '.3g')} (one minus the level of cdem stats); the "
+             "effect size stands beside it. Every number is stats.json's; the linked terms are "
+             'defined in the <a href="#glossary">glossary</a>.</p>')
+    h.append("<ul>" + "".join(f"<li>{x}</li>" for x in in_short(ctx)) + "</ul>")
+    h.append("<h3>Per arrangement and interface</h3><ul>")
+    for c in ctx.cells:
+        h.append(f'<li data-cell="{esc(c.name)}"><b>{esc(cell_title(ctx, c))}</b> '
+                 f"({esc(c.entry.get('n', 0))} of "
+                 f"{esc(c.entry.get('realisations', 0))} realisations ran). "
+                 f"{cell_summary(ctx, c)}</li>")
+    h.append("</ul>")
+    arrangements, interfaces = differences(ctx)
+    for title, items in (("Between arrangements (one interface)", arrangements),
+                         ("Between interfaces (one arrangement)", interfaces)):
+        if items:
+            h.append(f"<h3>{title}</h3><ul>" + "".join(f"<li>{x}</li>" for x in items)
+                     + "</ul>")
+    if not arrangements and not interfaces:
+        h.append("<p>No comparison: the study has a single cell, or no two cells share an "
+                 "interface variant or an arrangement.</p>")
+    tf = ctx.two_factor
+    if tf:
+        h.append("<h3>Two factors: arrangement × interface</h3>")
+        h.append("<p>A pair of interface variants switches the first mechanism in an "
+                 "arrangement when the majority first mechanism differs between them and the "
+                 "test of the interface-first proportions (McNemar's on paired realisations, "
+                 f"else Fisher's) gives p &lt; {num(ctx.alpha, '.3g')}.</p><ul>"
+                 + "".join(f"<li>{x}</li>" for x in switch_items(ctx, tf)
+                           + interaction_items(ctx, tf)) + "</ul>")
+    h.append("</section>")
+    return "\n".join(h)
+
+
+# ---------------------------------------------------------------- glossary
+
+ALWAYS_DEFINED = ("initiation_stress", "nominal_area", "main_crack_length", "energy_partition",
+                  "interface_first")
+METHODS = (
+    ("CI of a mean", "BCa bootstrap interval at the study's level (— when n < 3)."),
+    ("CI of a median", "Percentile bootstrap interval."),
+    ("Wilson interval", "The score interval of a proportion k/n; stays inside [0, 1] and is "
+     "honest for small n and for k = 0 or k = n."),
+    ("Weibull fit", "Two-parameter maximum likelihood (modulus m, scale λ) with profile "
+     "intervals; KS and Anderson–Darling p-values by parametric bootstrap."),
+    ("Mann–Whitney U", "Rank test of two cells' values (exact p for small samples); effect "
+     "sizes: Cohen's d (difference of the means over the pooled standard deviation) and the "
+     "common-language P(a > b)."),
+    ("Wilcoxon signed-rank", "The paired test of two interface variants run on the same "
+     "packings, realisation by realisation; effect size: the matched-pairs rank-biserial r."),
+    ("Fisher / McNemar", "Exact tests of two proportions; McNemar's on paired realisations "
+     "(only the discordant pairs count)."),
+    ("Kruskal–Wallis", "Rank test across arrangements of the per-realisation differences "
+     "between two interface variants: an interaction of arrangement and interface."),
+    ("Realisations needed", "For a ±relative_half_width interval of the mean (± "
+     "proportion_half_width for a proportion) at the values observed."),
+)
+
+
+def glossary_section(ctx):
+    """Every quantity and proportion the page shows (ctx.shown), with stats.json's label,
+    unit and definition; the statistical methods after."""
+    g = ctx.gloss
+    names = list(dict.fromkeys(list(ALWAYS_DEFINED) + list(ctx.shown)))
+    ordered = [n for n in g.quantities if n in names] + \
+        [n for n in g.proportions if n in names] + [n for n in names if not g.known(n)]
+    h = ['<section id="glossary"><h2>Glossary</h2>',
+         f"<p>{thickness_text(ctx)} Definitions from stats.json's glossary "
+         "(<code>studies/quantities.cpp</code>); each entry gives the column of the "
+         "realisations table (or the proportion's name) and the unit shown.</p><dl>"]
+    for n in ordered:
+        unit = g.unit(n) if n in g.quantities else ""
+        kind = "proportion" if n in g.proportions else "quantity"
+        h.append(f'<dt id="glossary-{esc(n)}" data-term="{esc(n)}">{esc(g.label(n))}'
+                 f"{' [' + esc(unit) + ']' if unit else ''} <code>{esc(n)}</code> "
+                 f'<span class="note">({kind})</span></dt>'
+                 f"<dd>{esc(g.definition(n) or 'No definition in stats.json.')}</dd>")
+    h.append("</dl><h3>Methods</h3><dl>")
+    h += [f"<dt>{esc(t)}</dt><dd>{esc(d)}</dd>" for t, d in METHODS]
+    h.append("</dl></section>")
+    return "\n".join(h)
+
+
+def thickness_text(ctx):
+    """The specimen's thickness, from each cell's resolved config (specimen.thickness)."""
+    values = {c.thickness for c in ctx.cells}
+    if len(values) == 1 and None not in values:
+        t = values.pop()
+        return (f"The specimens are two-dimensional: every load, energy and nominal area is per "
+                f"the thickness <code>specimen.thickness</code> = {num(t, '.6g')} m (each "
+                "cell's resolved config in study.h5), and a nominal stress is the load over the"
+                " nominal area (the loaded section times that thickness).")
+    listed = ", ".join(f"{esc(c.name)} {num(c.thickness, '.6g') if c.thickness else '?'} m"
+                       for c in ctx.cells)
+    return ("The specimens are two-dimensional: every load, energy and nominal area is per the "
+            f"thickness <code>specimen.thickness</code> of its cell's config ({listed}); a "
+            "nominal stress is the load over the nominal area.")
+
+
+# ---------------------------------------------------------------- HTML parts
 
 CSS = """
 body{font-family:Helvetica,Arial,sans-serif;max-width:1250px;margin:1em auto;padding:0 1em;
 color:#222;line-height:1.45}
-h1{font-size:1.6em;border-bottom:2px solid #446;padding-bottom:.2em}
+h1{font-size:1.5em;border-bottom:2px solid #446;padding-bottom:.2em}
 h2{font-size:1.25em;margin-top:2em;border-bottom:1px solid #ccd}
 h3{font-size:1.05em}
-table{border-collapse:collapse;margin:.6em 0 1.2em;font-size:.82em}
-th,td{border:1px solid #ccd;padding:.2em .45em;text-align:right;vertical-align:top}
+.scroll{overflow-x:auto;max-width:100%;margin:.6em 0 1.2em}
+table{border-collapse:collapse;font-size:.82em}
+th,td{border:1px solid #ccd;padding:.2em .45em;text-align:right;vertical-align:top;
+white-space:nowrap}
 th{background:#eef;text-align:center}
 td.l,th.l{text-align:left}
 tr:nth-child(even) td{background:#f8f8fc}
-figure{margin:1em 0}
-figure img{max-width:100%;border:1px solid #ddd}
-figcaption{font-size:.88em;color:#444;max-width:1000px}
+figure{margin:1.2em 0}
+figure img{max-width:100%;height:auto;border:1px solid #ddd}
+figcaption{font-size:.88em;color:#444;max-width:60em}
 pre{background:#f6f6f6;border:1px solid #ddd;padding:.6em;overflow:auto;font-size:.78em;
 max-height:40em}
 .warn{background:#fff4e0;border-left:4px solid #e90;padding:.4em .8em}
 .note{color:#555;font-size:.9em}
-nav a{margin-right:1em}
+nav{display:flex;flex-wrap:wrap;gap:.2em 1em}
+#summary li{margin-bottom:.45em}
+a.term{color:inherit;text-decoration:underline dotted}
+dt{font-weight:bold;margin-top:.5em}
+dd{margin-left:1.5em}
+details summary{cursor:pointer;font-weight:bold;margin:.6em 0}
 """
 
 
-def table(header, rows, left=1):
-    """An HTML table; the first `left` columns left-aligned; every cell escaped."""
-    out = ["<table><tr>"]
+def table(ctx, header, rows, left=1, quantities=()):
+    """An HTML table in a box that scrolls sideways; the first `left` columns left-aligned;
+    every cell escaped; `quantities` named for the glossary."""
+    ctx.show(quantities)
+    attr = f' data-quantities="{esc(" ".join(quantities))}"' if quantities else ""
+    out = [f'<div class="scroll"><table{attr}><tr>']
     out += [f'<th class="l">{esc(h)}</th>' if i < left else f"<th>{esc(h)}</th>"
             for i, h in enumerate(header)]
     out.append("</tr>")
@@ -803,68 +1718,485 @@ def table(header, rows, left=1):
         out.append("<tr>" + "".join(f'<td class="l">{esc(x)}</td>' if i < left
                                     else f"<td>{esc(x)}</td>" for i, x in enumerate(r))
                    + "</tr>")
-    out.append("</table>")
+    out.append("</table></div>")
     return "\n".join(out)
 
 
-def figure_html(kind, files, title, caption):
+def definitions(ctx, names):
+    """The short definitions of quantities beside a figure or table."""
+    return " ".join(f"<i>{esc(ctx.gloss.label(n))}</i>: {esc(ctx.gloss.definition(n))}"
+                    for n in names if ctx.gloss.definition(n))
+
+
+def figure_html(ctx, kind, files, title, caption, quantities=()):
+    """A figure with its caption (HTML) and the definitions of the quantities it shows."""
+    ctx.show(quantities)
     png = files[0]
     links = " ".join(f'<a href="{esc(f)}">{esc(os.path.splitext(f)[1][1:].upper())}</a>'
                      for f in files)
-    return (f'<figure class="cdem-figure" data-kind="{esc(kind)}">'
+    attr = f' data-quantities="{esc(" ".join(quantities))}"' if quantities else ""
+    defs = definitions(ctx, quantities)
+    return (f'<figure class="cdem-figure" data-kind="{esc(kind)}"{attr}>'
             f'<img src="{esc(png)}" alt="{esc(title)}">'
-            f"<figcaption><b>{esc(title)}.</b> {esc(caption)} <span class=\"note\">"
-            f"({links})</span></figcaption></figure>")
+            f"<figcaption><b>{esc(title)}.</b> {caption}"
+            + (f" {defs}" if defs else "")
+            + f' <span class="note">({links})</span></figcaption></figure>')
 
 
-def statuses_text(entry):
-    return ", ".join(f"{k} {v}" for k, v in sorted((entry.get("statuses") or {}).items()))
+# ---------------------------------------------------------------- sections
 
 
-def quantity_table(cells, name, level, rhw):
+def competition_section(ctx, fig):
+    g = ctx.gloss
+    h = ['<section id="competition"><h2>Debonding against matrix failure</h2>']
+    h.append(figure_html(
+        ctx, "proportions", fig["proportions"], "Proportions of realisations",
+        f"Per cell (arrangement on the axis, interface variant by colour) the fraction of "
+        f"realisations with the event, its {ctx.pct} % Wilson interval and the count k/n; the "
+        "dotted line is one half.", PROPORTIONS))
+    h.append(figure_html(
+        ctx, "competition", fig["competition"], "Energy partition and debonded fractions",
+        "Per cell the realisations' values (points), their quartiles (box; whiskers to 1.5 "
+        f"times the interquartile range) and stats.json's mean with its {ctx.pct} % interval "
+        "(black).", COMPETITION))
+    h.append(figure_html(
+        ctx, "crack_path_fibres", fig["crack_path_fibres"], "The main crack and the fibres",
+        "How much of the main crack runs along interfaces, how many fibres it links and how "
+        "many fibres debonded; drawn as the figure above.", CRACK_AND_FIBRES))
+    h.append(figure_html(
+        ctx, "initiation_angle", fig["initiation_angle"],
+        "Where the main crack starts on its fibre",
+        f"Histogram of the {esc(g.label('initiation_angle'))} per cell, in 10° bins: 0° at the "
+        "pole on the load axis, where a stiff fibre's radial interface stress peaks, 90° at "
+        "the equator, where the matrix hoop stress peaks; the title gives the near-equator "
+        f"count with its Wilson interval.", ("initiation_angle", "initiation_near_equator")))
+    if "two_factor" in fig:
+        h.append(figure_html(
+            ctx, "two_factor", fig["two_factor"], "Arrangement × interface",
+            "An interaction plot: the arrangements along x, a line per interface variant; "
+            "parallel lines mean the interface acts alike in every arrangement. The "
+            "Kruskal–Wallis tests of the interactions are in the summary and the tables.",
+            ("initiation_stress", "interface_first", "energy_partition")))
+    h.append("</section>")
+    return "\n".join(h)
+
+
+def strengths_section(ctx, fig):
+    h = ['<section id="strengths"><h2>Distributions of the stresses</h2>']
+    for name in STRESSES:
+        h.append(figure_html(
+            ctx, "histogram", fig[f"histogram_{name}"],
+            f"Histogram of the {esc(ctx.gloss.label(name))}",
+            "One panel per cell: the realisations' values (bars, density; the same bins in "
+            "every panel), the Weibull density of the fit in stats.json (red) and the mean "
+            "(dashed); the title gives the mean with its interval and the Weibull modulus m "
+            "(a high m: a stress that varies little between packings).", (name,)))
+    h.append(figure_html(
+        ctx, "ecdf", fig["ecdf"], "ECDFs of the crack initiation stress",
+        "The fraction of realisations of each cell whose crack initiated at or below a stress "
+        "(colour: interface variant, line style: arrangement); a curve to the right is a "
+        "stronger cell. The tests between cells (Mann–Whitney, two-sample Kolmogorov–Smirnov) "
+        'are in the summary and the <a href="#tables">comparison table</a>.',
+        ("initiation_stress",)))
+    h.append("</section>")
+    return "\n".join(h)
+
+
+def patterns_section(ctx, fig, info):
+    h = ['<section id="patterns"><h2>Example crack patterns</h2>']
+    for c in ctx.cells:
+        shown = info["patterns"].get(c.name) or []
+        which = "; ".join(
+            f"realisation {i} ({'no' if lab == 'other' else lab} initiation stress, "
+            f"{esc(os.path.relpath(p, info['folder']))}, stress at frame {esc(fr)}; "
+            f"{k.get('crack', 0)} broken matrix, {k.get('debond', 0)} broken and "
+            f"{k.get('damaged', 0)} damaged interface bonds)"
+            for i, lab, p, fr, k in shown) or "no readable record"
+        h.append(figure_html(
+            ctx, "crack_pattern", fig[f"pattern_{c.slug}"], f"Crack pattern, {esc(c.name)}",
+            "Matrix disks coloured by the positive part of their hydrostatic stress ⟨σ_h⟩₊ "
+            "before initiation, fibre disks grey with their outline; at the final frame, failed"
+            " disks black, broken matrix bonds red, debonded (broken) interface bonds magenta"
+            " and damaged interface bonds (softening, 0 &lt; D &lt; 1) pale pink — the colours "
+            "of <code>cdem run --png</code>; the main crack path orange and its origin a "
+            f"star. Shown: {which}.", ("initiation_stress",)))
+    h.append("</section>")
+    return "\n".join(h)
+
+
+def maps_section(ctx, fig, info):
+    shared = [n for n, v in info["fibres_shared"].items() if v]
+    return ('<section id="maps"><h2>Damage probability maps</h2>'
+            + figure_html(ctx, "damage_map", fig["damage_map"], "Damage probability per cell",
+                          "Each grid cell's colour is the fraction of the realisations with at "
+                          "least one failed disk in it (pale for none, black for all): where "
+                          "cracks run whatever the packing. Fibres are outlined only for cells "
+                          "whose records all have the same layout ("
+                          + esc(", ".join(shared) if shared else "none here") + "); other "
+                          "layouts vary between realisations.") + "</section>")
+
+
+def curves_section(ctx, fig, info):
+    return ('<section id="curves"><h2>Load–displacement curves</h2>'
+            + figure_html(ctx, "envelope", fig["envelope"], "Load–displacement envelopes",
+                          "Each grey line is one realisation's load — the mean of the loaded "
+                          "edge's and the supports' reactions, which differ in an explicit run "
+                          "by the specimen's inertia — against the imposed displacement; the "
+                          "blue line is cdem stats' median at each displacement and the band "
+                          "holds 90 % of the realisations (5–95 %). Curves end where their run "
+                          "stopped. Right axis: the nominal stress, the load over the mean "
+                          "nominal area of the cell's realisations (each realisation's own area"
+                          f" is within {num(100 * info['area_deviation'], '.2g')} % of it).",
+                          ("nominal_area",)) + "</section>")
+
+
+def paths_section(ctx, fig):
+    h = ['<section id="paths"><h2>Crack paths</h2>']
+    h.append(figure_html(
+        ctx, "rose", fig["rose"], "Rose of the main crack orientation",
+        "The main crack's mean orientation, counter-clockwise from the load axis, as a polar "
+        "histogram; orientations are axial (θ and θ + 180° are the same line), so each is drawn"
+        " twice. The black line is the mean direction, its length R̄ (near 1: the cracks share"
+        " a direction, near 0: they scatter); 90° is a crack across the load (mode I).",
+        ("main_crack_orientation",)))
+    h.append(figure_html(
+        ctx, "tortuosity", fig["tortuosity"], "Tortuosity of the main crack",
+        "Histogram per cell of the main crack's path length over its end-to-end distance.",
+        ("main_crack_tortuosity",)))
     rows = []
-    for c in cells:
+    for c in ctx.cells:
+        a = (c.entry.get("angles") or {}).get("main_crack_orientation") or {}
+        rows.append([c.case, c.variant, a.get("n", "—"), num(a.get("mean_direction"), ".4g"),
+                     num(a.get("resultant_length"), ".3f"), num(a.get("circular_std"), ".3g"),
+                     pval(a.get("rayleigh_p"), ctx.alpha)])
+    h.append("<p>Circular statistics of the main crack orientation (axial, period 180°): mean"
+             " direction, mean resultant length R̄, circular standard deviation and the "
+             "Rayleigh test of uniformity.</p>")
+    h.append(table(ctx, ["case", "variant", "n", "mean direction [°]", "R̄",
+                         "circular std [°]", "Rayleigh p"], rows, left=2,
+                   quantities=("main_crack_orientation",)))
+    h.append("</section>")
+    return "\n".join(h)
+
+
+def convergence_section(ctx, fig):
+    rhw = num(100 * ((ctx.doc.get("study") or {}).get("relative_half_width") or 0.05), ".3g")
+    return ('<section id="convergence"><h2>Convergence with the number of realisations</h2>'
+            + figure_html(ctx, "convergence", fig["convergence"],
+                          "Running mean of the crack initiation stress",
+                          "The mean of the first k realisations (in the table's order) against"
+                          " k from k = 3, with its t-interval (shaded), and the band of "
+                          f"±{rhw} % around the final mean (green). The y-range is the final "
+                          "interval widened by its width on both sides, so the wide intervals "
+                          "of the first realisations are clipped. The title gives the "
+                          f"realisations cdem stats estimates a ±{rhw} % interval needs.",
+                          ("initiation_stress",)) + "</section>")
+
+
+# ---------------------------------------------------------------- tables
+
+
+def scaled(x, s, fmt=None):
+    return num(x * s, fmt) if is_number(x) else "—"
+
+
+def scaled_interval(pair, s):
+    pair = pair or [None, None]
+    return interval([x * s if is_number(x) else None for x in pair])
+
+
+def tabled(ctx):
+    """The quantities of TABLED some cell has, then the other ones of stats.json but the
+    signed angles (their statistics are circular: the crack paths' table)."""
+    present = [n for n in TABLED if any(c.q(n) for c in ctx.cells)]
+    others = dict.fromkeys(n for c in ctx.cells for n in c.entry.get("quantities") or {})
+    return present + [n for n in others if n not in present and n not in CIRCULAR and
+                      not (ctx.gloss.quantities.get(n) or {}).get("bookkeeping")]
+
+
+def means_table(ctx):
+    """Means with their intervals: a row per quantity, a column per cell."""
+    names = tabled(ctx)
+    rows = []
+    for n in names:
+        s = ctx.gloss.scale(n)
+        rows.append([ctx.gloss.label(n), ctx.gloss.unit(n) or "-"]
+                    + [f"{scaled(c.q(n).get('mean'), s)} {scaled_interval(c.q(n).get('ci'), s)}"
+                       for c in ctx.cells])
+    return table(ctx, ["quantity", "unit"] + [c.name for c in ctx.cells], rows, left=2,
+                 quantities=names)
+
+
+def quantity_table(ctx, name, rhw):
+    g, s = ctx.gloss, ctx.gloss.scale(name)
+    fitted = any(c.q(name).get("weibull") for c in ctx.cells)
+    u = g.unit(name) or "-"
+    rows = []
+    for c in ctx.cells:
         q = c.q(name)
         w = q.get("weibull") or {}
-        rows.append([c.case, c.variant, q.get("n", "—"), q.get("dropped", "—"),
-                     kn(q.get("mean")), kn(q.get("std")),
-                     num(100 * q["cov"], 3) if q.get("cov") is not None else "—",
-                     kn(q.get("median")), interval(q.get("ci95"), kn),
-                     interval(q.get("median_ci95"), kn),
-                     f"{kn(q.get('q05'))} – {kn(q.get('q95'))}",
-                     num(w.get("modulus"), 3), interval(w.get("modulus_ci95"),
-                                                        lambda x: num(x, 3)),
-                     kn(w.get("scale")), pval(w.get("p_ks")), q.get("best_fit") or "—",
-                     q.get("realisations_needed") if q.get("realisations_needed") is not None
-                     else "—"])
-    pct = num(100 * level, 3)
-    return table(["case", "variant", "n", "NaN", "mean [kN]", "std [kN]", "CoV [%]",
-                  "median [kN]", f"mean {pct} % CI [kN]", f"median {pct} % CI [kN]",
-                  "q05 – q95 [kN]", "Weibull m", f"m {pct} % CI", "Weibull λ [kN]",
-                  "KS p (Weibull)", "best fit (AIC)", f"needed for ±{rhw} %"], rows, left=2)
+        row = [c.case, c.variant, q.get("n", "—"), q.get("dropped", "—"),
+               scaled(q.get("mean"), s), scaled(q.get("std"), s),
+               num(100 * q["cov"], ".3g") if is_number(q.get("cov")) else "—",
+               scaled(q.get("median"), s), scaled_interval(q.get("ci"), s),
+               scaled_interval(q.get("median_ci"), s),
+               f"{scaled(q.get('q05'), s)} – {scaled(q.get('q95'), s)}"]
+        if fitted:
+            row += [num(w.get("modulus"), ".3g"), interval(w.get("modulus_ci"),
+                                                          lambda x: num(x, ".3g")),
+                    scaled(w.get("scale"), s), pval(w.get("p_ks"), ctx.alpha),
+                    q.get("best_fit") or "—"]
+        row.append(q.get("realisations_needed") if q.get("realisations_needed") is not None
+                   else "—")
+        rows.append(row)
+    pct = ctx.pct
+    header = ["case", "variant", "n", "NaN", f"mean [{u}]", f"std [{u}]", "CoV [%]",
+              f"median [{u}]", f"mean {pct} % CI", f"median {pct} % CI", "q05 – q95"]
+    if fitted:
+        header += ["Weibull m", f"m {pct} % CI", f"Weibull λ [{u}]", "KS p (Weibull)",
+                   "best fit (AIC)"]
+    return table(ctx, header + [f"needed for ±{rhw} %"], rows, left=2, quantities=(name,))
 
 
-def build_html(study, out, figures, info):
-    doc, cells, prov = study["doc"], study["cells"], study["provenance"]
-    s = doc.get("study") or {}
-    level = s.get("level", 0.95) or 0.95
-    pct = num(100 * level, 3)
-    rhw = num(100 * (s.get("relative_half_width") or 0.05), 3)
+def quantity_section(ctx, name, rhw):
+    return (f"<h4>{esc(ctx.gloss.label(name))} (<code>{esc(name)}</code>)</h4>"
+            f"<p class=\"note\">{esc(ctx.gloss.definition(name))}</p>"
+            f"{quantity_table(ctx, name, rhw)}")
+
+
+def proportions_table(ctx):
+    rows = []
+    for c in ctx.cells:
+        row = [c.case, c.variant]
+        for n in PROPORTIONS:
+            p = c.p(n)
+            row += [f"{p.get('k', '—')}/{p.get('n', '—')}",
+                    f"{frac(p.get('fraction'))} {interval(p.get('ci'), frac)}",
+                    p.get("realisations_needed") if p.get("realisations_needed") is not None
+                    else "—"]
+        o = c.entry.get("outcomes") or {}
+        row += [o.get(k, "—") for k in ("matrix_failure", "interface_onset", "none")]
+        rows.append(row)
+    header = ["case", "variant"]
+    for n in PROPORTIONS:
+        label = ctx.gloss.label(n)
+        header += [f"{label}: k/n", f"fraction, Wilson {ctx.pct} % CI", "needed"]
+    header += ["first: matrix failure", "first: interface damage", "first: none"]
+    return table(ctx, header, rows, left=2, quantities=PROPORTIONS)
+
+
+def comparisons_table(ctx):
+    rows, names = [], []
+    for c in ctx.doc.get("comparisons") or []:
+        n = c.get("quantity")
+        names.append(n)
+        s = ctx.gloss.scale(n)
+        mw, ks, wx = c.get("mann_whitney") or {}, c.get("ks") or {}, c.get("wilcoxon") or {}
+        rows.append([ctx.gloss.label(n), f"{c['a']['case']}/{c['a']['variant']}",
+                     f"{c['b']['case']}/{c['b']['variant']}", ctx.gloss.unit(n) or "-",
+                     c.get("n_a", "—"), c.get("n_b", "—"), scaled(c.get("mean_a"), s),
+                     scaled(c.get("mean_b"), s), scaled(c.get("median_a"), s),
+                     scaled(c.get("median_b"), s), pval(mw.get("p"), ctx.alpha),
+                     num(mw.get("common_language"), ".2f"), num(mw.get("rank_biserial"), ".2f"),
+                     num(ks.get("D"), ".2f"), pval(ks.get("p"), ctx.alpha),
+                     num(c.get("cohen_d"), ".2f"),
+                     pval(wx.get("p"), ctx.alpha), num(wx.get("matched_rank_biserial"), ".2f")])
+    return table(ctx, ["quantity", "a", "b", "unit", "n a", "n b", "mean a", "mean b",
+                       "median a", "median b", "p (Mann–Whitney)", "P(a > b)", "rank-biserial",
+                       "KS D", "p (KS)", "Cohen d", "paired p (Wilcoxon)", "matched r"],
+                 rows, left=3, quantities=tuple(dict.fromkeys(names)))
+
+
+def proportion_comparisons_table(ctx):
+    rows, names = [], []
+    for c in ctx.doc.get("proportion_comparisons") or []:
+        names.append(c.get("proportion"))
+        fi, pa = c.get("fisher") or {}, c.get("paired") or {}
+        rows.append([ctx.gloss.label(c.get("proportion")), f"{c['a']['case']}/{c['a']['variant']}",
+                     f"{c['b']['case']}/{c['b']['variant']}", f"{c.get('k_a')}/{c.get('n_a')}",
+                     f"{c.get('k_b')}/{c.get('n_b')}", num(c.get("difference"), "+.2f"),
+                     num(fi.get("odds_ratio"), ".3g"), pval(fi.get("p"), ctx.alpha),
+                     f"{pa.get('only_a')} / {pa.get('only_b')}" if pa else "—",
+                     pval(pa.get("mcnemar_p"), ctx.alpha)])
+    return table(ctx, ["proportion", "a", "b", "k/n a", "k/n b", "difference", "odds ratio",
+                       "Fisher p", "discordant a / b", "McNemar p"], rows, left=3,
+                 quantities=tuple(dict.fromkeys(names)))
+
+
+def two_factor_tables(ctx):
+    tf = ctx.two_factor
+    rows = [[m.get("case"), m.get("variant_a"), m.get("variant_b"),
+             frac(m.get("interface_first_a")), frac(m.get("interface_first_b")), m.get("test"),
+             pval(m.get("p"), ctx.alpha), "yes" if m.get("switches") else "no"]
+            for m in tf.get("mechanism") or []]
+    h = [table(ctx, ["case", "variant a", "variant b", "interface first a",
+                     "interface first b", "test", "p", "switches"], rows, left=3,
+               quantities=("interface_first",))]
+    rows, names = [], []
+    for it in tf.get("interactions") or []:
+        n = it.get("quantity")
+        names.append(n)
+        s = ctx.gloss.scale(n)
+        k = it.get("kruskal") or {}
+        rows.append([ctx.gloss.label(n), f"{it.get('variant_a')} − {it.get('variant_b')}",
+                     ctx.gloss.unit(n) or "-"]
+                    + ["; ".join(f"{c.get('case')} {scaled(c.get('median_difference'), s)} "
+                                 f"(n {c.get('n')})" for c in it.get("cases") or [])]
+                    + [num(k.get("H"), ".3g"), pval(k.get("p"), ctx.alpha)])
+    if rows:
+        h.append(table(ctx, ["quantity", "paired difference", "unit",
+                             "median difference per case", "Kruskal–Wallis H", "p"], rows,
+                       left=4, quantities=tuple(names)))
+    return "\n".join(h)
+
+
+def variance_table(ctx):
+    rows, names = [], []
+    for c in ctx.cells:
+        for key, v in sorted((c.entry.get("variance") or {}).items()):
+            v, s = v or {}, ctx.gloss.scale(key) ** 2
+            names.append(key)
+            rows.append([c.case, c.variant, ctx.gloss.label(key), v.get("layouts", "—"),
+                         v.get("n", "—"), num(v.get("share_layout"), ".3f"),
+                         num(v.get("share_packing"), ".3f"),
+                         scaled(v.get("layout_variance"), s, ".4g"),
+                         scaled(v.get("packing_variance"), s, ".4g"), num(v.get("F"), ".3g"),
+                         pval(v.get("p"), ctx.alpha)])
+    if not rows:
+        return ("<p>The study is not nested (one packing per fibre layout, or a single "
+                "layout): no decomposition of the variance between layouts and packings.</p>")
+    return ("<p>One-way random-effects decomposition of each quantity's variance into the part "
+            "between fibre layouts and the part between packings of one layout (shares of the "
+            "total, the components in the display unit squared, the F test of a layout "
+            "effect).</p>"
+            + table(ctx, ["case", "variant", "quantity", "layouts", "n", "share layout",
+                          "share packing", "layout variance", "packing variance", "F", "p"],
+                    rows, left=3, quantities=tuple(dict.fromkeys(names))))
+
+
+def tables_section(ctx):
+    rhw = num(100 * ((ctx.doc.get("study") or {}).get("relative_half_width") or 0.05), ".3g")
+    h = ['<section id="tables"><h2>Tables</h2>',
+         "<p>A realisation counts (n) when it ran to its end: status failed (the specimen broke)"
+         " or max_strain (the imposed strain was reached); error and time_limit rows hold no "
+         "result.</p>",
+         table(ctx, ["case", "variant", "realisations", "n (ran)", "statuses"],
+               [[c.case, c.variant, c.entry.get("realisations", "—"), c.entry.get("n", "—"),
+                 ", ".join(f"{k} {v}" for k, v in sorted((c.entry.get("statuses") or {})
+                                                         .items()))] for c in ctx.cells],
+               left=2),
+         f"<h3>Means with their {ctx.pct} % intervals</h3>", means_table(ctx),
+         "<h3>Proportions and first mechanism</h3>", proportions_table(ctx)]
+    h.append("<h3>Each quantity</h3><p class=\"note\">CI: bootstrap intervals (BCa for the "
+             "mean, percentile for the median; — when n &lt; 3). Weibull: two-parameter maximum"
+             "-likelihood fit with its interval and the KS p of the fit; best fit: the lowest AIC"
+             f" among Weibull, normal and lognormal. “Needed for ±{rhw} %”: realisations for "
+             f"an interval of the mean within ±{rhw} % of it.</p>")
+    names = tabled(ctx)
+    first, rest = names[:1], names[1:]
+    h += [quantity_section(ctx, n, rhw) for n in first]
+    if rest:
+        h.append(f"<details><summary>The other {len(rest)} quantities, a table each</summary>"
+                 + "".join(quantity_section(ctx, n, rhw) for n in rest) + "</details>")
+    for key, title, what in (("comparisons", "Comparisons of the quantities", comparisons_table),
+                             ("proportion_comparisons", "Comparisons of the proportions",
+                              proportion_comparisons_table)):
+        if ctx.doc.get(key):
+            h.append(f"<h3>{title}</h3><details><summary>{len(ctx.doc[key])} comparisons "
+                     "(cells differing in the arrangement or in the interface)</summary>"
+                     f"{what(ctx)}</details>")
+    if ctx.two_factor:
+        h.append("<h3>Two factors</h3>" + two_factor_tables(ctx))
+    h.append("<h3>Variance decomposition</h3>" + variance_table(ctx))
+    h.append("</section>")
+    return "\n".join(h)
+
+
+# ---------------------------------------------------------------- sections of keys to come
+# Two stats.json keys that `cdem stats` does not write yet: `cross_check` (a paired
+# explicit-vs-quasi-static solver check per cell) and `precision` (which quantities reached a
+# precision target, with how many realisations). Each section is omitted while its key is
+# absent or null; when present, its value is shown as generic tables (generic_html) until a
+# rendering of its own replaces the body of these two functions.
+
+
+def section_cross_check(ctx):
+    """The solver cross-check (stats.json `cross_check`); '' when absent or null."""
+    return optional_section(ctx, "cross_check", "Solver cross-check: explicit against "
+                            "quasi-static", "The same realisations run with both failure "
+                            "solvers and compared pair by pair, per cell.")
+
+
+def section_precision(ctx):
+    """The precision reached (stats.json `precision`); '' when absent or null."""
+    return optional_section(ctx, "precision", "Precision reached",
+                            "Which quantities reached the precision target of the study, and "
+                            "with how many realisations.")
+
+
+def optional_section(ctx, key, title, intro):
+    value = ctx.doc.get(key)
+    if value is None:
+        return ""
+    return (f'<section id="{key}"><h2>{esc(title)}</h2><p>{esc(intro)}</p>'
+            f"{generic_html(ctx, value)}</section>")
+
+
+def generic_html(ctx, value):
+    """A list of objects as a table (a column per key), an object of objects as a table (a
+    row per key), anything else as JSON."""
+    def cell(v):
+        return num(v) if isinstance(v, float) else (json.dumps(v) if isinstance(v, (dict, list))
+                                                    else str(v))
+    if isinstance(value, list) and value and all(isinstance(v, dict) for v in value):
+        keys = list(dict.fromkeys(k for v in value for k in v))
+        return table(ctx, keys, [[cell(v.get(k, "—")) for k in keys] for v in value])
+    if isinstance(value, dict) and value and all(isinstance(v, dict) for v in value.values()):
+        keys = list(dict.fromkeys(k for v in value.values() for k in v))
+        return table(ctx, [""] + keys, [[name] + [cell(v.get(k, "—")) for k in keys]
+                                        for name, v in value.items()])
+    return f"<pre>{esc(json.dumps(value, indent=1))}</pre>"
+
+
+# ---------------------------------------------------------------- the page
+
+
+def provenance_section(study):
+    prov = study["provenance"]
+    h = ['<section id="provenance"><h2>Provenance</h2>']
+    if prov:
+        rows = [[k, v if k != "study_definition" else "(below)"] for k, v in sorted(prov.items())]
+        h.append('<div class="scroll"><table>' + "".join(
+            f'<tr><td class="l">{esc(k)}</td><td class="l">{esc(v)}</td></tr>' for k, v in rows)
+            + "</table></div>")
+        if "study_definition" in prov:
+            h.append(f"<h3>Study definition</h3><pre>{esc(prov['study_definition'])}</pre>")
+    else:
+        h.append(f"<p>{esc(study['path'])} has no /provenance attributes.</p>")
+    h.append("</section>")
+    return "\n".join(h)
+
+
+def header_html(ctx, info):
+    study, s = ctx.study, ctx.doc.get("study") or {}
+    prov = study["provenance"]
     name = s.get("name") or prov.get("study_name") or os.path.basename(info["folder"])
     h = [f"<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
+         f"<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">"
          f"<title>cdem study report: {esc(name)}</title><style>{CSS}</style></head><body>",
-         f"<h1>cdem study report: {esc(name)}</h1>"]
-    h.append(f"<p>Study folder <code>{esc(os.path.abspath(info['folder']))}</code>, hash "
-             f"<code>{esc(s.get('hash') or prov.get('study_hash', '—'))}</code>; "
-             f"{len(cells)} cell(s) (case/variant), "
-             f"{sum(int(c.entry.get('realisations') or 0) for c in cells)} realisations. "
-             f"Statistics from <code>{esc(study['json_path'])}</code> "
-             f"(level {pct} %, {esc(s.get('resamples', '—'))} bootstrap resamples, seed "
-             f"{esc(s.get('seed', '—'))}). Report written {esc(info['written'])}. "
-             f"Loads in kN, lengths and displacements in µm, angles in degrees. "
-             f"Data: <a href=\"data/stats.json\">stats.json</a>"
-             + "".join(f', <a href="data/{esc(f)}">{esc(f)}</a>' for f in info["copied"]
-                       if f != "stats.json") + ".</p>")
+         f"<h1>cdem study report: {esc(name)}</h1>",
+         "<p>How the crack initiation stress, the crack path and the competition between "
+         "fibre–matrix interface debonding and matrix failure vary across random packings, "
+         "between the fibre arrangements and between the interface variants.</p>",
+         f"<p>Study folder <code>{esc(os.path.abspath(info['folder']))}</code>, hash "
+         f"<code>{esc(s.get('hash') or prov.get('study_hash', '—'))}</code>; "
+         f"{len(ctx.cells)} cell(s) (arrangement/interface variant), "
+         f"{sum(int(c.entry.get('realisations') or 0) for c in ctx.cells)} realisations. "
+         f"Statistics from <code>{esc(study['json_path'])}</code> (level {ctx.pct} %, "
+         f"{esc(s.get('resamples', '—'))} bootstrap resamples, seed {esc(s.get('seed', '—'))})."
+         f" Report written {esc(info['written'])}. Stresses in MPa, loads in kN, lengths in µm,"
+         f" angles in degrees. {thickness_text(ctx)} Data: "
+         + ", ".join(f'<a href="data/{esc(f)}">{esc(f)}</a>' for f in info["copied"]) + ".</p>"]
     if prov.get("study_hash") and s.get("hash") and prov["study_hash"] != s["hash"]:
         h.append(f'<p class="warn">The statistics are of study {esc(s["hash"])}, the study file'
                  f' is {esc(prov["study_hash"])}: re-run <code>cdem stats</code>.</p>')
@@ -872,230 +2204,22 @@ def build_html(study, out, figures, info):
         h.append('<p class="warn">Records that could not be read were skipped:</p><ul>'
                  + "".join(f"<li><code>{esc(p)}</code>: {esc(r)}</li>"
                            for p, r in sorted(info["failed"].items())) + "</ul>")
-    h.append("<nav>" + " ".join(f'<a href="#{a}">{esc(t)}</a>' for a, t in (
-        ("summary", "summary"), ("distributions", "distributions"), ("outcomes", "outcomes"),
-        ("convergence", "convergence"), ("maps", "damage maps"), ("patterns", "crack patterns"),
-        ("curves", "curves"), ("angles", "angles"), ("comparisons", "comparisons"),
-        ("variance", "variance"), ("provenance", "provenance"))) + "</nav>")
+    return h
 
-    # Summary
-    h.append('<h2 id="summary">Cells</h2>')
-    h.append("<p>A realisation counts (n) when it ran to its end: status failed (the specimen "
-             "broke) or max_strain (the imposed strain was reached); error and time_limit rows "
-             "hold no result.</p>")
-    h.append(table(["case", "variant", "realisations", "n (ran)", "statuses"],
-                   [[c.case, c.variant, c.entry.get("realisations", "—"),
-                     c.entry.get("n", "—"), statuses_text(c.entry)] for c in cells], left=2))
-    for name_q in COMPARED:
-        h.append(f"<h3>{esc(LABELS[name_q]).capitalize()} (<code>{esc(name_q)}</code>)</h3>")
-        h.append(quantity_table(cells, name_q, level, rhw))
-    h.append(f"<p class=\"note\">CI: {pct} % bootstrap intervals (BCa for the mean, percentile"
-             " for the median; — when n &lt; 3). Weibull: two-parameter maximum-likelihood fit "
-             "(modulus m, scale λ) with its interval and the Kolmogorov–Smirnov p of the fit; "
-             "best fit: the lowest AIC among Weibull, normal and lognormal. “Needed for "
-             f"±{rhw} %”: realisations for a confidence interval of the mean within "
-             f"±{rhw} % of it.</p>")
 
-    # Distributions
-    h.append('<h2 id="distributions">Distributions of the loads</h2>')
-    for q in LOADS:
-        h.append(figure_html("histogram", figures[f"histogram_{q}"],
-                             f"Histogram of the {LABELS[q]}",
-                             "One panel per cell: the realisations' values (bars, density per kN,"
-                             " the same bins' range in every panel) and the Weibull density of "
-                             "the fit in stats.json (red; its modulus m with the interval, and "
-                             "scale λ in the legend); the dashed line is the mean with its "
-                             "bootstrap interval. A narrow peak is a high modulus: a load that "
-                             "varies little between packings."))
-    h.append(figure_html("ecdf", figures["ecdf"], "ECDFs of the crack initiation load",
-                         "The fraction of realisations of each cell that initiated a crack at or"
-                         " below a load. A curve to the right is a stronger arrangement; the "
-                         "box gives, for each pair compared by cdem stats, the Mann–Whitney p "
-                         "(do the loads differ in location?) and the two-sample "
-                         "Kolmogorov–Smirnov distance D (the largest vertical gap)."))
-
-    # Outcomes
-    h.append('<h2 id="outcomes">First mechanism</h2>')
-    h.append(figure_html("outcomes", figures["outcomes"], "Outcome proportions",
-                         "Per cell, the fraction of realisations whose first damage was "
-                         "interface debonding (orange) or matrix failure (blue), with "
-                         f"{pct} % Wilson intervals as error bars and the counts above the "
-                         "bars; the Fisher exact p between cells tests whether the proportion "
-                         "of interface-first realisations differs."))
-    rows = []
-    for c in cells:
-        o = c.entry.get("outcomes") or {}
-        mf, itf = o.get("matrix_first") or {}, o.get("interface_first") or {}
-        rows.append([c.case, c.variant, o.get("n", "—"), o.get("matrix_failure", "—"),
-                     o.get("interface_onset", "—"), o.get("none", "—"),
-                     frac(mf.get("fraction")), interval(mf.get("ci95"), frac),
-                     frac(itf.get("fraction")), interval(itf.get("ci95"), frac)])
-    h.append(table(["case", "variant", "n", "matrix failure first", "interface onset first",
-                    "none", "matrix-first fraction", f"{pct} % CI", "interface-first fraction",
-                    f"{pct} % CI"], rows, left=2))
-
-    # Convergence
-    h.append('<h2 id="convergence">Convergence with the number of realisations</h2>')
-    h.append(figure_html("convergence", figures["convergence"],
-                         "Running mean of the crack initiation load",
-                         "The mean of the first k realisations (in the table's order) against k,"
-                         " with its t-interval (shaded). When the curve stays inside the green "
-                         f"band (±{rhw} % of the final mean) and the interval has narrowed into "
-                         "it, more realisations would not move the mean much; the legend gives the "
-                         f"realisations cdem stats estimates a ±{rhw} % interval needs."))
-
-    # Damage maps
-    h.append('<h2 id="maps">Damage probability maps</h2>')
-    shared = [n for n, v in info["fibres_shared"].items() if v]
-    h.append(figure_html("damage_map", figures["damage_map"], "Damage probability per cell",
-                         "Each grid cell's colour is the fraction of the realisations with at "
-                         "least one failed disk in it (pale for none, black for all): where "
-                         "cracks run whatever the packing. Fibres are outlined only for cells "
-                         "whose records all have the same layout ("
-                         + (", ".join(shared) if shared else "none here") + "); other layouts "
-                         "vary between realisations, so no single outline belongs to the map."))
-
-    # Crack patterns
-    h.append('<h2 id="patterns">Example crack patterns</h2>')
-    for c in cells:
-        key = f"pattern_{c.slug}"
-        shown = info["patterns"].get(c.name) or []
-        which = "; ".join(
-            f"realisation {i} ("
-            + (f"{lab} initiation load" if lab != "other" else "no initiation load")
-            + f", {os.path.relpath(p, info['folder'])}, stress at frame {fr})"
-            for i, lab, p, fr in shown) or "no readable record"
-        h.append(figure_html("crack_pattern", figures[key], f"Crack pattern, {c.name}",
-                             "Matrix disks coloured by the positive part of their hydrostatic "
-                             "stress ⟨σ_h⟩₊ before initiation, fibre disks grey, disks "
-                             "failed "
-                             "by the end of the run black, the main crack path red and the "
-                             f"initiation point a star. Shown: {which}."))
-
-    # Curves
-    h.append('<h2 id="curves">Load–displacement curves</h2>')
-    h.append(figure_html("envelope", figures["envelope"], "Load–displacement envelopes",
-                         "Each grey line is one realisation's load against the imposed "
-                         "displacement; the blue line is the median over the realisations at "
-                         "each displacement and the band holds 90 % of them (5–95 %). Curves "
-                         "end where their run stopped, so the band narrows to the "
-                         "realisations still loaded."))
-
-    # Angles
-    h.append('<h2 id="angles">Crack paths</h2>')
-    h.append(figure_html("rose", figures["rose"], "Rose of the main crack orientation",
-                         "The main crack's mean orientation, counter-clockwise from the load "
-                         "axis, as a polar histogram; orientations are axial (θ and θ + 180° "
-                         "are the same line), so each is drawn twice. The red line is the mean "
-                         "direction, its length R̄ (near 1: the cracks share a direction, "
-                         "near 0: they scatter); 90° is a crack across the load (mode I)."))
-    h.append(figure_html("rose", figures["rose_initiation"],
-                         "Rose of the initiation site on its inclusion",
-                         "Where on the fibre (or hole) the main crack started: the polar angle "
-                         "of its first failure around the inclusion's centre, from the load "
-                         "axis (0° and 180°: the poles on the load axis, where the radial "
-                         "interface stress peaks around a stiff fibre; ±90°: the equator, "
-                         "where the hoop stress peaks at a hole). The red line is the mean "
-                         "direction with length R̄."))
-    h.append(figure_html("tortuosity", figures["tortuosity"], "Tortuosity of the main crack",
-                         "The main crack's polyline length over its end-to-end distance per "
-                         "realisation: 1 for a straight crack, larger for one that deflects "
-                         "around fibres or branches."))
-    rows = []
-    for c in cells:
-        for key, a in sorted((c.entry.get("angles") or {}).items()):
-            a = a or {}
-            rows.append([c.case, c.variant, key, a.get("period", "—"), a.get("n", "—"),
-                         num(a.get("mean_direction"), 4), num(a.get("resultant_length"), 3),
-                         num(a.get("circular_std"), 3), pval(a.get("rayleigh_p"))])
-    h.append(table(["case", "variant", "angle", "period [°]", "n", "mean direction [°]",
-                    "R̄", "circular std [°]", "Rayleigh p"], rows, left=3))
-
-    # Comparisons
-    h.append('<h2 id="comparisons">Comparisons</h2>')
-    comps = doc.get("comparisons") or []
-    numeric = [c for c in comps if c.get("quantity") != "first_mechanism"]
-    mech = [c for c in comps if c.get("quantity") == "first_mechanism"]
-    if not comps:
-        h.append("<p>No comparison: the study has a single cell, or no two cells share a "
-                 "variant or a case.</p>")
-    if numeric:
-        h.append("<p>Loads of two cells: Mann–Whitney U with its p, the common-language effect "
-                 "size (probability that a realisation of a exceeds one of b) and the "
-                 "rank-biserial correlation; the two-sample Kolmogorov–Smirnov D and p; "
-                 "Cohen's d (difference of the means over the pooled standard deviation). "
-                 "p-values are exact for small samples (SciPy's defaults). Two variants of a "
-                 "case run on the same packings are also compared pair by pair: the Wilcoxon "
-                 "signed-rank p and the matched-pairs rank-biserial correlation of a − b.</p>")
-        rows = []
-        for c in numeric:
-            mw, ks = c.get("mann_whitney") or {}, c.get("ks") or {}
-            wx = c.get("wilcoxon") or {}
-            rows.append([c.get("quantity"), f"{c['a']['case']}/{c['a']['variant']}",
-                         f"{c['b']['case']}/{c['b']['variant']}", c.get("n_a", "—"),
-                         c.get("n_b", "—"), kn(c.get("median_a")), kn(c.get("median_b")),
-                         kn(c.get("mean_a")), kn(c.get("mean_b")), num(mw.get("U"), 4),
-                         pval(mw.get("p")), num(mw.get("common_language"), 3),
-                         num(mw.get("rank_biserial"), 3), num(ks.get("D"), 3),
-                         pval(ks.get("p")), num(c.get("cohen_d"), 3),
-                         pval(wx.get("p")) if wx else "—",
-                         num(wx.get("matched_rank_biserial"), 3) if wx else "—"])
-        h.append(table(["quantity", "a", "b", "n a", "n b", "median a [kN]", "median b [kN]",
-                        "mean a [kN]", "mean b [kN]", "U", "p (MW)", "common language",
-                        "rank-biserial", "KS D", "p (KS)", "Cohen d", "paired p (Wilcoxon)",
-                        "paired rank-biserial"], rows, left=3))
-    if mech:
-        h.append("<p>First mechanism: the interface-first counts of two cells, the odds ratio "
-                 "and Fisher's exact p.</p>")
-        rows = []
-        for c in mech:
-            fi = c.get("fisher") or {}
-            rows.append([f"{c['a']['case']}/{c['a']['variant']}",
-                         f"{c['b']['case']}/{c['b']['variant']}",
-                         f"{c.get('interface_first_a', '—')}/{c.get('n_a', '—')}",
-                         f"{c.get('interface_first_b', '—')}/{c.get('n_b', '—')}",
-                         num(fi.get("odds_ratio"), 3), pval(fi.get("p"))])
-        h.append(table(["a", "b", "interface first a", "interface first b", "odds ratio",
-                        "Fisher p"], rows, left=2))
-
-    # Variance
-    h.append('<h2 id="variance">Variance decomposition</h2>')
-    rows = []
-    for c in cells:
-        for key, v in sorted((c.entry.get("variance") or {}).items()):
-            v = v or {}
-            unit = KN * KN if key.endswith("_load") else 1.0  # loads in kN², others as given
-            lv = v.get("layout_variance")
-            pv = v.get("packing_variance")
-            rows.append([c.case, c.variant, key, v.get("layouts", "—"), v.get("n", "—"),
-                         num(v.get("share_layout"), 3), num(v.get("share_packing"), 3),
-                         num(lv * unit, 4) if lv is not None else "—",
-                         num(pv * unit, 4) if pv is not None else "—",
-                         num(v.get("F"), 3), pval(v.get("p"))])
-    if rows:
-        h.append("<p>One-way random-effects decomposition of each quantity's variance into the"
-                 " part between fibre layouts and the part between packings of one layout "
-                 "(shares of the total, the variance components, the F test of a layout "
-                 "effect). Variances of loads in kN², of other quantities in SI units "
-                 "squared.</p>")
-        h.append(table(["case", "variant", "quantity", "layouts", "n", "share layout",
-                        "share packing", "layout variance", "packing variance", "F", "p"],
-                       rows, left=3))
-    else:
-        h.append("<p>The study is not nested (one packing per fibre layout, or a single "
-                 "layout): no decomposition of the variance between layouts and packings.</p>")
-
-    # Provenance
-    h.append('<h2 id="provenance">Provenance</h2>')
-    if prov:
-        h.append(table(["attribute", "value"],
-                       [[k, v if k != "study_definition" else "(below)"]
-                        for k, v in sorted(prov.items())]))
-        if "study_definition" in prov:
-            h.append("<h3>Study definition</h3>")
-            h.append(f"<pre>{esc(prov['study_definition'])}</pre>")
-    else:
-        h.append(f"<p>{esc(study['path'])} has no /provenance attributes.</p>")
+def build_html(ctx, out, fig, info):
+    body = [summary_section(ctx), competition_section(ctx, fig), strengths_section(ctx, fig),
+            patterns_section(ctx, fig, info), maps_section(ctx, fig, info),
+            curves_section(ctx, fig, info), paths_section(ctx, fig), convergence_section(ctx, fig),
+            section_cross_check(ctx), section_precision(ctx), tables_section(ctx)]
+    body.append(glossary_section(ctx))  # last: it lists what the sections above showed
+    body.append(provenance_section(ctx.study))
+    text = "\n".join(b for b in body if b)
+    ids = re.findall(r'<section id="([^"]+)"><h2>([^<]+)</h2>', text)
+    h = header_html(ctx, info)
+    h.append("<nav>" + " ".join(f'<a href="#{a}">{t.split(":")[0].lower()}</a>'
+                                for a, t in ids) + "</nav>")
+    h.append(text)
     h.append(f'<p class="note">Generated by <code>studies/report.py</code> in '
              f"{info['seconds']:.1f} s.</p></body></html>\n")
     path = os.path.join(out, "index.html")
@@ -1107,54 +2231,73 @@ def build_html(study, out, figures, info):
 # ---------------------------------------------------------------- main
 
 
+def make_figures(ctx, figs, records, info):
+    fig = {}
+    fig["proportions"] = figure_proportions(figs, ctx)
+    fig["competition"] = figure_strips(figs, ctx, COMPETITION, "competition_fractions",
+                                       "Energy partition and debonded fractions per cell")
+    fig["crack_path_fibres"] = figure_strips(figs, ctx, CRACK_AND_FIBRES, "crack_path_fibres",
+                                             "The main crack and the fibres per cell")
+    fig["initiation_angle"] = figure_initiation_angle(figs, ctx)
+    if ctx.two_factor:
+        fig["two_factor"] = figure_two_factor(figs, ctx)
+    for name in STRESSES:
+        fig[f"histogram_{name}"] = figure_histograms(figs, ctx, name)
+    fig["ecdf"] = figure_ecdf(figs, ctx)
+    for c in ctx.cells:
+        fig[f"pattern_{c.slug}"], info["patterns"][c.name] = figure_crack_pattern(
+            figs, ctx, c, records)
+    fig["damage_map"], info["fibres_shared"] = figure_damage_maps(figs, ctx, records)
+    fig["envelope"], info["area_deviation"] = figure_envelopes(figs, ctx)
+    fig["rose"] = figure_rose(figs, ctx)
+    fig["tortuosity"] = figure_tortuosity(figs, ctx)
+    fig["convergence"] = figure_convergence(figs, ctx)
+    return fig
+
+
+def copy_data(study, folder, out):
+    """stats.json byte for byte (the summary's numbers point into it) and the CSV tables."""
+    data = os.path.join(out, "data")
+    os.makedirs(data, exist_ok=True)
+    target = os.path.join(data, "stats.json")
+    if os.path.isfile(study["json_path"]):
+        shutil.copyfile(study["json_path"], target)
+    else:
+        with open(target, "w", encoding="utf-8") as f:
+            json.dump(study["doc"], f, indent=1)
+    copied = ["stats.json"]
+    for name in ("quantities.csv", "proportions.csv", "comparisons.csv",
+                 "proportion_comparisons.csv", "convergence.csv"):
+        src = os.path.join(folder, "stats", name)
+        if os.path.isfile(src):
+            shutil.copyfile(src, os.path.join(data, name))
+            copied.append(name)
+    return copied
+
+
 def make_report(folder, out, svg=False, dpi=110):
     start = time.monotonic()
     study = read_study(folder)
-    cells = study["cells"]
-    if not cells:
+    if not study["cells"]:
         raise InputError(f"{study['json_path']}: no cell in \"cases\"")
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    plt.rcParams.update({"font.size": 9, "axes.titlesize": 10, "savefig.facecolor": "white"})
+    plt.rcParams.update({"font.size": 10, "axes.titlesize": 9.5, "axes.labelsize": 9.5,
+                         "xtick.labelsize": 9, "ytick.labelsize": 9, "savefig.facecolor": "white"})
     try:
         os.makedirs(out, exist_ok=True)
     except OSError as e:
         raise InputError(f"{out}: cannot create the report folder: {e}") from None
-    figs = Figures(out, svg, dpi)
+    ctx = Context(study)
     records = Records(folder)
-    figures, info = {}, {"folder": folder, "patterns": {}}
-    for q in LOADS:
-        figures[f"histogram_{q}"] = figure_histograms(figs, cells, q)
-    figures["ecdf"] = figure_ecdf(figs, cells, study["doc"])
-    figures["outcomes"] = figure_outcomes(figs, cells, study["doc"])
-    figures["convergence"] = figure_convergence(figs, cells, study["doc"])
-    figures["damage_map"], info["fibres_shared"] = figure_damage_maps(figs, cells, records)
-    for c in cells:
-        figures[f"pattern_{c.slug}"], info["patterns"][c.name] = figure_crack_pattern(
-            figs, c, records)
-    figures["envelope"] = figure_envelopes(figs, cells)
-    figures["rose"] = figure_rose(
-        figs, cells, "main_crack_orientation", 180.0, "rose_main_crack_orientation",
-        "Main crack orientation (degrees from the load axis; axial data)")
-    figures["rose_initiation"] = figure_rose(
-        figs, cells, "initiation_polar_angle", 360.0, "rose_initiation_polar_angle",
-        "Polar angle of the initiation site on its inclusion (degrees from the load axis)")
-    figures["tortuosity"] = figure_tortuosity(figs, cells)
-    data = os.path.join(out, "data")
-    os.makedirs(data, exist_ok=True)
-    with open(os.path.join(data, "stats.json"), "w", encoding="utf-8") as f:
-        json.dump(study["doc"], f, indent=1)
-    info["copied"] = ["stats.json"]
-    for name in ("quantities.csv", "comparisons.csv", "outcomes.csv", "convergence.csv"):
-        src = os.path.join(folder, "stats", name)
-        if os.path.isfile(src):
-            shutil.copyfile(src, os.path.join(data, name))
-            info["copied"].append(name)
+    info = {"folder": folder, "patterns": {}}
+    fig = make_figures(ctx, Figures(out, svg, dpi), records, info)
+    info["copied"] = copy_data(study, folder, out)
     info["failed"] = records.failed
     info["written"] = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     info["seconds"] = time.monotonic() - start
-    return build_html(study, out, figures, info)
+    return build_html(ctx, out, fig, info)
 
 
 def main(argv=None):

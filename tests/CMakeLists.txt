@@ -99,11 +99,12 @@ cdem_test(test_analysis)
 target_link_libraries(test_analysis PRIVATE cdem_study)
 # `cdem stats` and `cdem report` through the command line (tests/check_stats.py): the numbers
 # against SciPy/NumPy on a small study of two variants (tests/data/study_stats.toml, 15 s), its
-# outputs (JSON, CSV, /stats), bad files refused; and the report of the quick study's three
+# outputs (JSON, CSV, /stats), bad files refused, its report (a grid of two arrangements × two
+# interfaces: the two-factor summary and plot); and the report of the quick study's three
 # arrangements at a quarter of its size (tests/data/study_report.toml) built and checked by
 # tests/check_report.py (the quick study itself is the main job's, scripts/main.sh). The parts
 # share their study (a resource lock); label "stats"; both presets.
-foreach(part values outputs errors)
+foreach(part values outputs errors report_grid)
   add_test(NAME stats_${part}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_stats.py $<TARGET_FILE:cdem>
                    ${CMAKE_CURRENT_SOURCE_DIR}/data/study_stats.toml

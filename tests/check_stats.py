@@ -14,8 +14,13 @@ PART:
            intervals and the same means
   errors   a folder without study.h5, a file that is not HDF5, a truncated one, another
            schema version: exit status 2 and a message naming the file
-  report   `cdem report` builds the HTML report and tests/check_report.py accepts it
-           (every figure a valid image, every reference an existing file)
+  report   `cdem report` builds the HTML report and tests/check_report.py accepts it (every
+           figure a valid image, every reference an existing file, the summary's numbers
+           stats.json's, the glossary complete); data/stats.json is the study's byte for
+           byte; bad folders are exit status 2 naming the file; the sections of stats.json keys
+           to come (cross_check, precision) appear exactly when the key is set
+  report_grid  the same report check on a grid of arrangements × interfaces (the two-factor
+           summary and plot)
   nested   a nested study (several packings per fibre layout): the variance shares against
            scipy.stats.f_oneway and the ANOVA estimators computed here
 
@@ -28,6 +33,7 @@ import os
 import shutil
 import subprocess
 import sys
+import types
 
 import h5py
 import numpy as np
@@ -462,14 +468,72 @@ def check_errors(cdem, toml, work):
     print("errors: each bad file named, with what is wrong, exit status 2")
 
 
-def check_report(cdem, toml, work):
-    folder = prepared(cdem, toml, work)
-    report = os.path.join(work, "report")
+def build_and_check_report(cdem, folder, report):
+    """`cdem report` into REPORT, tests/check_report.py on it, and its copy of stats.json the
+    study's byte for byte (the summary's cited numbers point into it)."""
     shutil.rmtree(report, ignore_errors=True)
     p = run([cdem, "report", folder, "-o", report, "-q"])
     print(p.stdout[-2000:])
     run([sys.executable, os.path.join(HERE, "check_report.py"), report])
-    print("report: built and checked")
+    with open(os.path.join(folder, "stats", "stats.json"), "rb") as a, \
+            open(os.path.join(report, "data", "stats.json"), "rb") as b:
+        if a.read() != b.read():
+            fail(f"{report}/data/stats.json differs from {folder}/stats/stats.json")
+
+
+def check_report_errors(folder, work):
+    """The report script on bad folders: exit status 2, the message naming the file."""
+    script = os.path.join(os.path.dirname(HERE), "studies", "report.py")
+    empty = os.path.join(work, "report_empty")
+    shutil.rmtree(empty, ignore_errors=True)
+    os.makedirs(empty)
+    unstated = os.path.join(work, "report_no_stats")
+    shutil.rmtree(unstated, ignore_errors=True)
+    os.makedirs(unstated)
+    shutil.copyfile(os.path.join(folder, "study.h5"), os.path.join(unstated, "study.h5"))
+    with h5py.File(os.path.join(unstated, "study.h5"), "r+") as f:
+        del f["stats"]
+    for bad, words in ((empty, "does not exist"), (unstated, "no /stats group")):
+        p = run([sys.executable, script, bad, "-o", os.path.join(bad, "report")], expect=2)
+        named = os.path.join(bad, "study.h5")
+        if named not in p.stderr or words not in p.stderr:
+            fail(f"report of {bad}: {p.stderr!r} does not name {named} ({words!r})")
+
+
+def check_optional_sections():
+    """The sections of stats.json keys `cdem stats` does not write yet: omitted when absent or
+    null, shown (generic tables) when set."""
+    sys.path.insert(0, os.path.join(os.path.dirname(HERE), "studies"))
+    import report
+    for key, section in (("cross_check", report.section_cross_check),
+                         ("precision", report.section_precision)):
+        for doc in ({}, {key: None}):
+            ctx = types.SimpleNamespace(doc=doc, show=lambda names: None)
+            if section(ctx) != "":
+                fail(f"stats.json {doc}: the {key} section is not empty")
+        for value in ([{"case": "single_fibre", "p": 0.25}],
+                      {"initiation_stress": {"reached": True, "realisations": 12}}):
+            ctx = types.SimpleNamespace(doc={key: value}, show=lambda names: None)
+            text = section(ctx)
+            if f'<section id="{key}">' not in text or "<table" not in text:
+                fail(f"stats.json {key} = {value}: no {key} section with a table: {text[:300]}")
+
+
+def check_report(cdem, toml, work):
+    folder = prepared(cdem, toml, work)
+    build_and_check_report(cdem, folder, os.path.join(work, "report"))
+    check_report_errors(folder, work)
+    check_optional_sections()
+    print("report: built and checked; bad folders refused; optional sections")
+
+
+def check_report_grid(cdem, toml, work):
+    folder = prepared(cdem, toml, work)
+    with open(os.path.join(folder, "stats", "stats.json"), encoding="utf-8") as f:
+        if not json.load(f).get("two_factor"):
+            fail(f"{toml} does not make a grid of cases × variants: no two-factor view to check")
+    build_and_check_report(cdem, folder, os.path.join(work, "report"))
+    print("report_grid: the report of a grid built and checked (two-factor summary and plot)")
 
 
 def check_nested(cdem, toml, work):
@@ -512,11 +576,13 @@ def main():
     ap.add_argument("cdem")
     ap.add_argument("study")
     ap.add_argument("work")
-    ap.add_argument("part", choices=["values", "outputs", "errors", "report", "nested"])
+    ap.add_argument("part", choices=["values", "outputs", "errors", "report", "report_grid",
+                                     "nested"])
     a = ap.parse_args()
     os.makedirs(a.work, exist_ok=True)
     {"values": check_values, "outputs": check_outputs, "errors": check_errors,
-     "report": check_report, "nested": check_nested}[a.part](a.cdem, a.study, a.work)
+     "report": check_report, "report_grid": check_report_grid,
+     "nested": check_nested}[a.part](a.cdem, a.study, a.work)
 
 
 if __name__ == "__main__":
