@@ -431,7 +431,9 @@ class Context:
         self.gloss = Glossary(self.doc)
         s = self.doc.get("study") or {}
         self.level = s.get("level") if is_number(s.get("level")) else 0.95
-        self.alpha = 1.0 - self.level  # the significance level the tests are read at
+        # the significance level the tests are read at (0.05, not 1 - 0.95 = 0.050000000000000044,
+        # so that p = 0.0499 is not written 0.05 beside "significant")
+        self.alpha = round(1.0 - self.level, 12)
         self.pct = num(100 * self.level, ".3g")
         self.cases = list(dict.fromkeys(c.case for c in self.cells))
         self.variants = list(dict.fromkeys(c.variant for c in self.cells))
@@ -1263,6 +1265,13 @@ def pretty(name):
     return name.replace("_", " ")
 
 
+def cell_title(ctx, cell):
+    """'dense array, weak interface'; the arrangement alone in a study without variants."""
+    if len(ctx.variants) == 1 and cell.variant == "default":
+        return pretty(cell.case)
+    return f"{pretty(cell.case)}, {cell.variant} interface"
+
+
 def mean_text(ctx, cell, name):
     """'X unit [lo, hi]' of a quantity's mean and interval ('(n = k)' after it when fewer
     realisations than the cell's have a value), or None when none has one."""
@@ -1364,9 +1373,9 @@ def in_short(ctx):
     dissipation = {"most": [], "few": [], None: []}
     for c in ctx.cells:
         if c.p("interface_first").get("n"):
-            groups[majority(c.p("interface_first"))].append(c.name)
+            groups[majority(c.p("interface_first"))].append(cell_title(ctx, c))
         if c.p("debonding_dissipates_most").get("n"):
-            dissipation[majority(c.p("debonding_dissipates_most"))].append(c.name)
+            dissipation[majority(c.p("debonding_dissipates_most"))].append(cell_title(ctx, c))
     names = lambda xs: ", ".join(f"<b>{esc(x)}</b>" for x in xs) or "none"  # noqa: E731
     items = [f"Interface damage first in most realisations: {names(groups['most'])}; matrix "
              f"failure first in most: {names(groups['few'])}; no clear majority: "
@@ -1383,10 +1392,12 @@ def in_short(ctx):
 
 
 def side_names(comp):
-    """How a pair's two sides differ: the arrangements (one interface) or the interfaces."""
+    """How a pair's two sides differ: the arrangements (one interface) or the interfaces; and
+    what they share ('' for the only variant of a study without variants)."""
     a, b = comp["a"], comp["b"]
     if a["variant"] == b["variant"]:
-        return pretty(a["case"]), pretty(b["case"]), f"{a['variant']} interface"
+        within = "" if a["variant"] == "default" else f"{a['variant']} interface"
+        return pretty(a["case"]), pretty(b["case"]), within
     return f"{a['variant']}", f"{b['variant']}", pretty(a["case"])
 
 
@@ -1471,8 +1482,8 @@ def pair_sentence(ctx, found):
             key, i, comp = found[name]
             parts.append(quantity_difference(ctx, i, comp) if key == "comparisons"
                          else proportion_difference(ctx, i, comp))
-    return (f"<b>{esc(a_name)} vs {esc(b_name)}</b> ({esc(within)}): " + "; ".join(parts)
-            + ".")
+    within = f" ({esc(within)})" if within else ""
+    return f"<b>{esc(a_name)} vs {esc(b_name)}</b>{within}: " + "; ".join(parts) + "."
 
 
 def differences(ctx):
@@ -1563,13 +1574,6 @@ def interaction_items(ctx, tf):
     return out
 
 
-def cell_title(ctx, cell):
-    """'dense array, weak interface'; the arrangement alone in a study without variants."""
-    if len(ctx.variants) == 1 and cell.variant == "default":
-        return pretty(cell.case)
-    return f"{pretty(cell.case)}, {cell.variant} interface"
-
-
 def summary_section(ctx):
     """The answers first: per cell, the comparisons, the two-factor verdict."""
     h = ['<section id="summary"><h2>Summary: what the study finds</h2>']
@@ -1647,10 +1651,9 @@ def glossary_section(ctx):
          "realisations table (or the proportion's name) and the unit shown.</p><dl>"]
     for n in ordered:
         unit = g.unit(n) if n in g.quantities else ""
-        kind = "proportion" if n in g.proportions else "quantity"
+        kind = ' <span class="note">(proportion)</span>' if n in g.proportions else ""
         h.append(f'<dt id="glossary-{esc(n)}" data-term="{esc(n)}">{esc(g.label(n))}'
-                 f"{' [' + esc(unit) + ']' if unit else ''} <code>{esc(n)}</code> "
-                 f'<span class="note">({kind})</span></dt>'
+                 f"{' [' + esc(unit) + ']' if unit else ''} <code>{esc(n)}</code>{kind}</dt>"
                  f"<dd>{esc(g.definition(n) or 'No definition in stats.json.')}</dd>")
     h.append("</dl><h3>Methods</h3><dl>")
     h += [f"<dt>{esc(t)}</dt><dd>{esc(d)}</dd>" for t, d in METHODS]
@@ -2033,20 +2036,25 @@ def two_factor_tables(ctx):
                      "interface first b", "test", "p", "switches"], rows, left=3,
                quantities=("interface_first",))]
     rows, names = [], []
+    cases = tf.get("cases") or []
     for it in tf.get("interactions") or []:
         n = it.get("quantity")
         names.append(n)
         s = ctx.gloss.scale(n)
         k = it.get("kruskal") or {}
+        per_case = {c.get("case"): c for c in it.get("cases") or []}
         rows.append([ctx.gloss.label(n), f"{it.get('variant_a')} − {it.get('variant_b')}",
-                     ctx.gloss.unit(n) or "-"]
-                    + ["; ".join(f"{c.get('case')} {scaled(c.get('median_difference'), s)} "
-                                 f"(n {c.get('n')})" for c in it.get("cases") or [])]
-                    + [num(k.get("H"), ".3g"), pval(k.get("p"), ctx.alpha)])
+                     ctx.gloss.unit(n) or "-", num(k.get("H"), ".3g"),
+                     pval(k.get("p"), ctx.alpha)]
+                    + [f"{scaled(per_case.get(c, {}).get('median_difference'), s)} "
+                       f"(n {per_case.get(c, {}).get('n', 0)})" for c in cases])
     if rows:
-        h.append(table(ctx, ["quantity", "paired difference", "unit",
-                             "median difference per case", "Kruskal–Wallis H", "p"], rows,
-                       left=4, quantities=tuple(names)))
+        h.append("<p>Interactions: per quantity, the median of the paired differences between "
+                 "the two interface variants in each arrangement, and the Kruskal–Wallis test "
+                 "of whether those differences differ between the arrangements.</p>")
+        h.append(table(ctx, ["quantity", "paired difference", "unit", "Kruskal–Wallis H", "p"]
+                       + [f"median, {c}" for c in cases], rows, left=3,
+                       quantities=tuple(names)))
     return "\n".join(h)
 
 
