@@ -1313,9 +1313,9 @@ def majority(p):
 
 
 def first_mechanism_verdict(p):
-    return {"most": "interface damage first in most realisations",
-            "few": "matrix failure first in most realisations",
-            None: "no clear majority"}[majority(p)]
+    return {"most": "debonding is the first mechanism in most realisations",
+            "few": "matrix failure is the first mechanism in most realisations",
+            None: "neither comes first in a clear majority"}[majority(p)]
 
 
 def mechanism_sentences(ctx, cell):
