@@ -130,6 +130,7 @@ DebondingMeasures debonding_measures(const Particles& p, const Bonds& b,
         const double mx = 0.5 * (p.x0[i] + p.x0[j]), my = 0.5 * (p.y0[i] + p.y0[j]);
         sites[f].emplace_back(std::atan2(my - fibres[f].y, mx - fibres[f].x), is_broken);
     }
+    out.debonded_fraction = out.damaged_fraction = nan;
     if (out.interface_bonds > 0) {
         out.debonded_fraction =
             static_cast<double>(broken) / static_cast<double>(out.interface_bonds);
@@ -145,7 +146,7 @@ DebondingMeasures debonding_measures(const Particles& p, const Bonds& b,
     }
     const PathRelation path =
         path_relation(fibres, path_x, path_y, options.band, options.sample_step);
-    out.path_interface_fraction = path.interface_fraction;
+    out.path_interface_fraction = fibres.empty() ? nan : path.interface_fraction;
     out.linked_fibres = path.linked_fibres;
     return out;
 }

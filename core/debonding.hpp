@@ -41,12 +41,13 @@ struct DebondingOptions {
 
 struct DebondingMeasures {
     std::int64_t interface_bonds = 0;       // bonds of the interface family
-    double debonded_fraction = 0.0;         // broken of those (0 when there are none)
-    double damaged_fraction = 0.0;          // damaged (D > 0) or broken of those
+    double debonded_fraction = 0.0;         // broken of those (NaN when there are none)
+    double damaged_fraction = 0.0;          // damaged (D > 0) or broken of those (NaN: none)
     std::int64_t debonded_fibres = 0;       // fibres whose longest debonded arc ≥ debond_arc
     double largest_debonded_arc = 0.0;      // [°] the longest over the fibres (0: none broke)
     std::vector<double> fibre_debonded_arc; // [°] per fibre, in the fibres' order
-    // The main crack (NaN, 0 when there is none or its path has no length):
+    // The main crack (NaN, 0 when there is none, its path has no length or there are no
+    // fibres):
     double path_interface_fraction = 0.0; // of its path's length within the band of a fibre
     std::int64_t linked_fibres = 0;       // fibres whose band its path enters
 };

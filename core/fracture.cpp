@@ -316,7 +316,7 @@ void finish_report(FractureResult& out, const Model& m, std::int64_t interface_b
     r.debonded_fraction_at_peak =
         interface_bonds > 0
             ? static_cast<double>(broken_interface_at_peak) / static_cast<double>(interface_bonds)
-            : 0.0;
+            : not_yet;
     r.steps = m.step;
     r.contact_builds = m.contact.list.builds;
 }

@@ -63,9 +63,9 @@ struct FractureReport {
     std::string main_dissipation; // "matrix_failure" or "debonding" (larger dissipated energy)
     std::int64_t failed_disks, broken_matrix_bonds, broken_interface_bonds, broken_fibre_bonds;
     double fracture_energy, interface_energy; // dissipated per mechanism [J]
-    double debonded_fraction_at_peak;         // broken / all interface bonds at the peak
-    double debonded_fraction_at_end;          // the same at the end of the run
-    double damaged_interface_fraction;        // damaged (D > 0) or broken at the end
+    double debonded_fraction_at_peak;  // broken / all interface bonds at the peak (NaN: none)
+    double debonded_fraction_at_end;   // the same at the end of the run
+    double damaged_interface_fraction; // damaged (D > 0) or broken at the end
     // interface_energy / (interface_energy + fracture_energy): the share of the fracture work
     // the interfaces took (NaN when nothing was dissipated)
     double energy_partition;

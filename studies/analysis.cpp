@@ -2,8 +2,8 @@
 
 #include "core/seeds.hpp"
 #include "quantities.hpp"
-#include "study.hpp"
 #include "stats/damage_map.hpp"
+#include "study.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -176,9 +176,9 @@ struct PairedAgreement {
 };
 struct CrossCheckCell {
     std::string case_name, variant, companion, name;
-    std::string solver, companion_solver;         // loading.solver of each
+    std::string solver, companion_solver;            // loading.solver of each
     double duration = 0.0, companion_duration = 0.0; // loading.duration [transit times]
-    std::size_t pairs = 0;                        // realisations both ran
+    std::size_t pairs = 0;                           // realisations both ran
     std::vector<PairedQuantity> quantities;
     std::vector<PairedAgreement> agreements;
     // distance between the two runs' initiation sites [m], per pair

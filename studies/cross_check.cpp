@@ -20,10 +20,14 @@ struct PairedSpec {
     bool ratio;
 };
 constexpr PairedSpec paired_specs[] = {
-    {"initiation_stress", true},         {"first_matrix_failure_stress", true},
-    {"peak_stress", true},               {"energy_partition", false},
-    {"debonded_fraction_at_peak", false}, {"debonded_fraction_at_end", false},
-    {"main_crack_interface_fraction", false}, {"main_crack_angle", false},
+    {"initiation_stress", true},
+    {"first_matrix_failure_stress", true},
+    {"peak_stress", true},
+    {"energy_partition", false},
+    {"debonded_fraction_at_peak", false},
+    {"debonded_fraction_at_end", false},
+    {"main_crack_interface_fraction", false},
+    {"main_crack_angle", false},
     {"initiation_angle", false},
 };
 

@@ -548,8 +548,8 @@ void two_factor_text(std::ostringstream& o, const StudyStats& s) {
                     : "does not switch it in every case")
           << "\n";
     for (const Interaction& it : t.interactions)
-        o << "  interaction " << padded(it.quantity, 31) << "paired " << it.variant_a << " - "
-          << it.variant_b << " differs between cases: Kruskal-Wallis p "
+        o << "  interaction " << padded(it.quantity, 31) << "does " << it.variant_a << " - "
+          << it.variant_b << " (paired) differ between the cases? Kruskal-Wallis p "
           << general(it.kruskal.p_value) << "\n";
 }
 

@@ -164,6 +164,18 @@ TEST(Debonding, RigidMotionChangesNothing) {
     EXPECT_LT(a.path_interface_fraction, 1.0);
 }
 
+// Without fibres or interface bonds (a plate with a hole) the fractions are not defined.
+TEST(Debonding, NoFibresNoFractions) {
+    Ring ring;
+    const DebondingMeasures m =
+        debonding_measures(ring.p, ring.b, {}, {0.0, 10.0}, {0.0, 0.0}, options());
+    EXPECT_TRUE(std::isnan(m.debonded_fraction));
+    EXPECT_TRUE(std::isnan(m.damaged_fraction));
+    EXPECT_TRUE(std::isnan(m.path_interface_fraction));
+    EXPECT_EQ(m.linked_fibres, 0);
+    EXPECT_EQ(m.debonded_fibres, 0);
+}
+
 TEST(Debonding, RefusesNonPositiveSampling) {
     Ring ring;
     EXPECT_THROW(debonding_measures(ring.p, ring.b, {}, {}, {}, {30.0, 1.0, 0.0}),
