@@ -511,6 +511,8 @@ StudyStats analyse(const io::StudyData& data, const AnalysisOptions& options,
     }
     s.two_factor = two_factor(data, s);
     s.cross_checks = cross_checks(data, options.level);
+    if (!s.cross_checks.empty())
+        s.cross_check_pooled = pooled_cross_check(s.cross_checks, options.level);
     s.precision = precision_summary(data);
     return s;
 }

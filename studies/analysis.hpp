@@ -207,11 +207,14 @@ struct StudyStats {
     std::vector<ProportionComparison> proportion_comparisons;
     std::optional<TwoFactor> two_factor;
     std::vector<CrossCheckCell> cross_checks;
+    std::optional<CrossCheckCell> cross_check_pooled; // every companion's pairs together
     std::optional<PrecisionSummary> precision;
 };
 
-// The cross-checks of a study (analysis.cpp calls it; also used alone by tests).
+// The cross-checks of a study, per companion cell, and all their pairs pooled (case, variant
+// and companion "all").
 std::vector<CrossCheckCell> cross_checks(const io::StudyData& data, double level);
+CrossCheckCell pooled_cross_check(const std::vector<CrossCheckCell>& cells, double level);
 
 // The quantities compared between cells and followed for convergence (studies/quantities.hpp).
 std::vector<std::string> compared_quantities();

@@ -49,31 +49,36 @@ std::vector<std::size_t> common_rows(const io::StudyCellData& reference,
     return rows;
 }
 
+// The mean of check / reference (ratio) or check − reference with its t-interval.
+void summarise_pairs(PairedQuantity& q, double level) {
+    q.mean = q.low = q.high = nan;
+    std::vector<double> relation;
+    for (std::size_t k = 0; k < q.reference.size(); ++k)
+        relation.push_back(q.ratio ? q.check[k] / q.reference[k] : q.check[k] - q.reference[k]);
+    if (relation.empty())
+        return;
+    q.mean = stats::mean(relation);
+    const std::vector<stats::ConvergencePoint> ci = stats::running_mean_ci(relation, level);
+    if (!ci.empty())
+        q.low = ci.back().low, q.high = ci.back().high;
+}
+
 PairedQuantity paired_quantity(const io::StudyCellData& reference, const io::StudyCellData& check,
                                const std::vector<std::size_t>& rows, const PairedSpec& spec,
                                double level) {
     PairedQuantity q;
     q.quantity = spec.quantity;
     q.ratio = spec.ratio;
-    q.mean = q.low = q.high = nan;
-    if (!reference.numbers.contains(spec.quantity) || !check.numbers.contains(spec.quantity))
-        return q;
-    std::vector<double> relation;
-    for (const std::size_t r : rows) {
-        const double a = reference.numbers.at(spec.quantity)[r];
-        const double b = check.numbers.at(spec.quantity)[r];
-        if (std::isnan(a) || std::isnan(b) || (spec.ratio && a == 0.0))
-            continue;
-        q.reference.push_back(a);
-        q.check.push_back(b);
-        relation.push_back(spec.ratio ? b / a : b - a);
-    }
-    if (relation.empty())
-        return q;
-    q.mean = stats::mean(relation);
-    const std::vector<stats::ConvergencePoint> ci = stats::running_mean_ci(relation, level);
-    if (!ci.empty())
-        q.low = ci.back().low, q.high = ci.back().high;
+    if (reference.numbers.contains(spec.quantity) && check.numbers.contains(spec.quantity))
+        for (const std::size_t r : rows) {
+            const double a = reference.numbers.at(spec.quantity)[r];
+            const double b = check.numbers.at(spec.quantity)[r];
+            if (std::isnan(a) || std::isnan(b) || (spec.ratio && a == 0.0))
+                continue;
+            q.reference.push_back(a);
+            q.check.push_back(b);
+        }
+    summarise_pairs(q, level);
     return q;
 }
 
@@ -141,6 +146,44 @@ std::vector<CrossCheckCell> cross_checks(const io::StudyData& data, double level
         out.push_back(std::move(x));
     }
     return out;
+}
+
+CrossCheckCell pooled_cross_check(const std::vector<CrossCheckCell>& cells, double level) {
+    CrossCheckCell all;
+    all.case_name = all.variant = all.companion = "all";
+    if (cells.empty())
+        return all;
+    all.name = cells.front().name;
+    all.solver = cells.front().solver, all.duration = cells.front().duration;
+    all.companion_solver = cells.front().companion_solver;
+    all.companion_duration = cells.front().companion_duration;
+    all.quantities = cells.front().quantities;
+    all.agreements = cells.front().agreements;
+    for (PairedQuantity& q : all.quantities)
+        q.reference.clear(), q.check.clear();
+    for (PairedAgreement& a : all.agreements)
+        a.agree = a.n = 0;
+    for (const CrossCheckCell& x : cells) {
+        all.pairs += x.pairs;
+        for (std::size_t k = 0; k < x.quantities.size(); ++k) {
+            const PairedQuantity& q = x.quantities[k];
+            all.quantities[k].reference.insert(all.quantities[k].reference.end(),
+                                               q.reference.begin(), q.reference.end());
+            all.quantities[k].check.insert(all.quantities[k].check.end(), q.check.begin(),
+                                           q.check.end());
+        }
+        for (std::size_t k = 0; k < x.agreements.size(); ++k) {
+            all.agreements[k].agree += x.agreements[k].agree;
+            all.agreements[k].n += x.agreements[k].n;
+        }
+        all.site_distance.insert(all.site_distance.end(), x.site_distance.begin(),
+                                 x.site_distance.end());
+    }
+    for (PairedQuantity& q : all.quantities)
+        summarise_pairs(q, level);
+    for (PairedAgreement& a : all.agreements)
+        a.ci = a.n > 0 ? stats::wilson_interval(a.agree, a.n, level) : stats::Interval{nan, nan};
+    return all;
 }
 
 } // namespace cdem::study

@@ -427,7 +427,9 @@ class Context:
     def __init__(self, study):
         self.study = study
         self.doc = study["doc"]
-        self.cells = study["cells"]
+        # a cross-check's companion cells are shown in their own section only
+        self.cells = [c for c in study["cells"] if not c.entry.get("cross_check_of")]
+        self.companions = [c for c in study["cells"] if c.entry.get("cross_check_of")]
         self.gloss = Glossary(self.doc)
         s = self.doc.get("study") or {}
         self.level = s.get("level") if is_number(s.get("level")) else 0.95
@@ -2128,18 +2130,160 @@ def tables_section(ctx):
 # rendering of its own replaces the body of these two functions.
 
 
-def section_cross_check(ctx):
+CROSS_CHECK_SHOWN = ("initiation_stress", "peak_stress")  # the scatter's panels
+
+
+def figure_cross_check(figs, ctx):
+    """Each pair of the cross-check: the check's value against the quasi-static reference's,
+    per shown quantity, every cell in its colour and marker, the 1:1 line and a ±5 % band."""
+    g = ctx.gloss
+    cells = ctx.doc["cross_check"]["cells"]
+    fig, axes = panels(len(CROSS_CHECK_SHOWN), width=3.9, height=3.6, cols=2)
+    markers = "osD^v<>"
+    handles = []
+    for ax, name in zip(axes, CROSS_CHECK_SHOWN):
+        s = g.scale(name)
+        lo, hi = math.inf, -math.inf
+        for k, x in enumerate(cells):
+            q = (x.get("quantities") or {}).get(name) or {}
+            ref = [v * s for v in q.get("reference") or [] if is_number(v)]
+            chk = [v * s for v in q.get("check") or [] if is_number(v)]
+            if not ref:
+                continue
+            cell = ctx.by_name(x["case"], x["variant"])
+            colour = ctx.colour(cell) if cell else f"C{k % 10}"
+            marker = markers[ctx.cases.index(x["case"]) % len(markers)] \
+                if x["case"] in ctx.cases else "o"
+            h = ax.scatter(ref, chk, color=colour, marker=marker, s=28, zorder=3,
+                           label=f"{x['case']}/{x['variant']} (n = {len(ref)})")
+            if ax is axes[0]:
+                handles.append(h)
+            lo, hi = min(lo, *ref, *chk), max(hi, *ref, *chk)
+        if lo > hi:
+            no_data(ax, "no pairs")
+            continue
+        pad = 0.08 * (hi - lo or abs(hi) or 1.0)
+        line = np.array([lo - pad, hi + pad])
+        ax.plot(line, line, color="black", lw=1, zorder=2)
+        ax.fill_between(line, 0.95 * line, 1.05 * line, color="grey", alpha=0.2, lw=0, zorder=1)
+        ax.set_xlim(line), ax.set_ylim(line)
+        ax.set_aspect("equal")
+        ax.set_xlabel(f"{g.label(name)}, quasi-static [{g.unit(name)}]")
+        ax.set_ylabel(f"explicit [{g.unit(name)}]")
+        ax.grid(alpha=0.3)
+    legend_below(fig, handles, cols=2)
+    return figs.save(fig, "cross_check_pairs")
+
+
+def cross_check_row(ctx, i, x, label):
+    """One row of the cross-check table: ratios with their interval, agreements k/n."""
+    base = ["cross_check", "cells", i] if i is not None else ["cross_check", "pooled"]
+    q = x.get("quantities") or {}
+    a = x.get("agreements") or {}
+
+    def relation(name):
+        entry = q.get(name) or {}
+        if not is_number(entry.get("mean")):
+            return "—"
+        return (f"{num(entry['mean'], '.3f')} {interval(entry.get('ci'), lambda v: num(v, '.3f'))}")
+
+    def agreed(column):
+        entry = a.get(column) or {}
+        if not entry.get("n"):
+            return "—"
+        return f"{entry['agree']}/{entry['n']} {interval(entry.get('ci'), lambda v: num(v, '.2f'))}"
+
+    sites = [v for v in x.get("site_distance") or [] if is_number(v)]
+    return [label, str(x.get("pairs", 0)), relation("initiation_stress"),
+            relation("peak_stress"), agreed("first_mechanism"), agreed("main_dissipation"),
+            relation("debonded_fraction_at_end"), relation("energy_partition"),
+            num(float(np.median(sites)) * UM, ".3g") if sites else "—"]
+
+
+def section_cross_check(ctx, fig=None):
     """The solver cross-check (stats.json `cross_check`); '' when absent or null."""
-    return optional_section(ctx, "cross_check", "Solver cross-check: explicit against "
-                            "quasi-static", "The same realisations run with both failure "
-                            "solvers and compared pair by pair, per cell.")
+    cc = ctx.doc.get("cross_check")
+    if not cc or not cc.get("cells"):
+        return ""
+    cells = cc["cells"]
+    first = cells[0]
+    pooled = cc.get("pooled") or {}
+    ctx.show(["initiation_stress", "peak_stress", "debonded_fraction_at_end", "energy_partition"])
+    ratio = ((pooled.get("quantities") or {}).get("initiation_stress") or {})
+    mech = ((pooled.get("agreements") or {}).get("first_mechanism") or {})
+    h = ['<section id="cross_check"><h2>Solver cross-check: explicit against quasi-static</h2>']
+    h.append(
+        f"<p>The first realisations of every cell ran again on the same packing and fibre layout "
+        f"with the <code>{esc(first.get('companion_solver'))}</code> solver, loaded over "
+        f"{num(first.get('companion_duration'), 'g')} elastic transit times, against the "
+        f"<code>{esc(first.get('solver'))}</code> solver of the study (no inertia, no loading "
+        f"rate). Over all {esc(pooled.get('pairs', 0))} pairs the explicit crack initiation "
+        f"stress is {ctx.cite(['cross_check', 'pooled', 'quantities', 'initiation_stress', 'mean'], fmt='.3f')} "
+        f"times the quasi-static one ({ctx.pct} % t-interval "
+        f"{ctx.cite(['cross_check', 'pooled', 'quantities', 'initiation_stress', 'ci', 0], fmt='.3f')}–"
+        f"{ctx.cite(['cross_check', 'pooled', 'quantities', 'initiation_stress', 'ci', 1], fmt='.3f')}), "
+        f"and the first mechanism is the same in "
+        f"{ctx.cite(['cross_check', 'pooled', 'agreements', 'first_mechanism', 'agree'])} of "
+        f"{ctx.cite(['cross_check', 'pooled', 'agreements', 'first_mechanism', 'n'])}. "
+        "An explicit run that is still ringing when it first fails reads a larger load than the "
+        "quasi-static limit: a ratio above one at a finite loading rate is expected, and shrinks "
+        "as the explicit loading slows.</p>")
+    if fig and fig.get("cross_check"):
+        h.append(figure_html(
+            ctx, "cross_check", fig["cross_check"], "Explicit against quasi-static, pair by pair",
+            "Each point is one realisation run with both solvers (same packing and fibre layout); "
+            "the line is equality, the band ±5 %.", CROSS_CHECK_SHOWN))
+    header = ["cell", "pairs", "initiation stress ratio", "peak stress ratio",
+              "same first mechanism", "same main dissipation", "debonded fraction at end, "
+              "difference", "energy partition, difference", "site distance, median [µm]"]
+    rows = [cross_check_row(ctx, i, x, f"{x['case']}/{x['variant']}") for i, x in
+            enumerate(cells)]
+    rows.append(cross_check_row(ctx, None, pooled, "all pairs"))
+    h.append(table(ctx, header, rows, quantities=("initiation_stress", "peak_stress",
+                                                  "debonded_fraction_at_end",
+                                                  "energy_partition")))
+    h.append(f'<p class="note">Ratios are explicit / quasi-static, differences explicit − '
+             f'quasi-static, each the mean over the pairs with its {ctx.pct} % t-interval; '
+             f'agreements with their Wilson interval.</p></section>')
+    return "\n".join(h)
 
 
 def section_precision(ctx):
     """The precision reached (stats.json `precision`); '' when absent or null."""
-    return optional_section(ctx, "precision", "Precision reached",
-                            "Which quantities reached the precision target of the study, and "
-                            "with how many realisations.")
+    pr = ctx.doc.get("precision")
+    if not pr:
+        return ""
+    h = ['<section id="precision"><h2>Precision reached</h2>']
+    h.append(
+        f"<p>The study sized itself: each cell ran {esc(pr.get('first_round'))} realisations, "
+        f"then rounds of {esc(pr.get('round'))} until every target below was met or "
+        f"{esc(pr.get('max_realisations'))} realisations had run. Targets: the {ctx.pct} % "
+        f"interval of a mean within ±{num(100 * pr.get('relative_half_width', 0), 'g')} % of the "
+        f"mean, of a proportion within ±{num(pr.get('proportion_half_width'), 'g')}.</p>")
+    header = ["cell", "realisations", "rounds", "stopped"]
+    names = pr.get("quantities") or []
+    header += [f"{n}: estimate ± half-width (target)" for n in names]
+    rows = []
+    for c in pr.get("cells") or []:
+        row = [f"{c['case']}/{c['variant']}", str(c.get("realisations")), str(c.get("rounds")),
+               str(c.get("stopped")).replace("_", " ")]
+        for q in c.get("quantities") or []:
+            column = q["quantity"].split("=")[0]
+            scale = 1.0 if "=" in q["quantity"] else ctx.gloss.scale(column)
+            unit = "" if "=" in q["quantity"] else ctx.gloss.unit(column)
+            mark = "reached" if q.get("reached") else "not reached"
+            row.append(f"{num(scale * q['estimate'], '.3g') if is_number(q.get('estimate')) else '—'}"
+                       f" ± {num(scale * q['half_width'], '.2g') if is_number(q.get('half_width')) else '—'}"
+                       f" ({num(scale * q['target'], '.2g') if is_number(q.get('target')) else '—'}"
+                       f"{(' ' + unit) if unit else ''}; {mark}; n = {q.get('n')})")
+        rows.append(row)
+    ctx.show([n.split("=")[0] for n in names if "=" not in n])
+    h.append(table(ctx, header, rows))
+    h.append("<p class=\"note\">The tables above give, for every quantity, the realisations a "
+             f"±{num(100 * (ctx.doc.get('study') or {}).get('relative_half_width', 0.05), 'g')} % "
+             "interval of its mean would need at its observed scatter (column <i>needed</i>).</p>"
+             "</section>")
+    return "\n".join(h)
 
 
 def optional_section(ctx, key, title, intro):
@@ -2219,7 +2363,7 @@ def build_html(ctx, out, fig, info):
     body = [summary_section(ctx), competition_section(ctx, fig), strengths_section(ctx, fig),
             patterns_section(ctx, fig, info), maps_section(ctx, fig, info),
             curves_section(ctx, fig, info), paths_section(ctx, fig), convergence_section(ctx, fig),
-            section_cross_check(ctx), section_precision(ctx), tables_section(ctx)]
+            section_cross_check(ctx, fig), section_precision(ctx), tables_section(ctx)]
     body.append(glossary_section(ctx))  # last: it lists what the sections above showed
     body.append(provenance_section(ctx.study))
     text = "\n".join(b for b in body if b)
@@ -2260,6 +2404,8 @@ def make_figures(ctx, figs, records, info):
     fig["rose"] = figure_rose(figs, ctx)
     fig["tortuosity"] = figure_tortuosity(figs, ctx)
     fig["convergence"] = figure_convergence(figs, ctx)
+    if (ctx.doc.get("cross_check") or {}).get("cells"):
+        fig["cross_check"] = figure_cross_check(figs, ctx)
     return fig
 
 
@@ -2286,7 +2432,7 @@ def copy_data(study, folder, out):
 def make_report(folder, out, svg=False, dpi=110):
     start = time.monotonic()
     study = read_study(folder)
-    if not study["cells"]:
+    if not [c for c in study["cells"] if not c.entry.get("cross_check_of")]:
         raise InputError(f"{study['json_path']}: no cell in \"cases\"")
     import matplotlib
     matplotlib.use("Agg")

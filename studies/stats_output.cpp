@@ -373,7 +373,7 @@ std::string to_json(const StudyStats& s) {
         Json cells = Json::array();
         for (const CrossCheckCell& x : s.cross_checks)
             cells.push_back(cross_check_json(x));
-        o["cross_check"] = {{"cells", cells}};
+        o["cross_check"] = {{"cells", cells}, {"pooled", cross_check_json(*s.cross_check_pooled)}};
     }
     o["precision"] = s.precision ? precision_json(*s.precision) : Json(nullptr);
     return o.dump(1) + "\n";
@@ -554,10 +554,18 @@ void two_factor_text(std::ostringstream& o, const StudyStats& s) {
 }
 
 void cross_check_text(std::ostringstream& o, const StudyStats& s) {
-    for (const CrossCheckCell& x : s.cross_checks) {
-        o << "\ncross-check " << x.case_name << "/" << x.companion << " (" << x.companion_solver
-          << ", " << general(x.companion_duration) << " T) against " << x.case_name << "/"
-          << x.variant << " (" << x.solver << "), " << x.pairs << " pairs:\n";
+    std::vector<CrossCheckCell> shown = s.cross_checks;
+    if (s.cross_check_pooled)
+        shown.push_back(*s.cross_check_pooled);
+    for (const CrossCheckCell& x : shown) {
+        if (&x == &shown.back() && s.cross_check_pooled) {
+            o << "\ncross-check, every cell's pairs pooled (" << x.pairs << " pairs):\n";
+        } else {
+            o << "\ncross-check " << x.case_name << "/" << x.companion << " ("
+              << x.companion_solver << ", " << general(x.companion_duration) << " T) against "
+              << x.case_name << "/" << x.variant << " (" << x.solver << "), " << x.pairs
+              << " pairs:\n";
+        }
         for (const PairedQuantity& q : x.quantities)
             o << "  " << padded(q.quantity, 31) << (q.ratio ? "ratio " : "difference ")
               << general(q.mean) << " [" << general(q.low) << ", " << general(q.high) << "] (n "

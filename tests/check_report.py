@@ -9,7 +9,8 @@ folder (collected, `cdem stats` run) to write the report of first, it checks tha
 (c) every file under figures/ is a valid image: a PNG has the 8-byte signature, an IHDR chunk
     first (length 13, CRC right) with width and height > 0, and matplotlib reads it into a
     non-empty array; an SVG parses as XML with an <svg> root;
-(d) the report lists a figure of each kind (REQUIRED_KINDS, and the two-factor plot when
+(d) the report lists a figure of each kind (REQUIRED_KINDS, the cross-check pairs when
+    stats.json has a cross-check, and the two-factor plot when
     stats.json has a two-factor grid), and every figure it lists is present;
 (e) it has the summary and the glossary sections, and the cross_check and precision sections
     exactly when stats.json has those keys (not null);
@@ -43,6 +44,7 @@ REQUIRED_KINDS = ("histogram", "ecdf", "proportions", "competition", "crack_path
                   "initiation_angle", "convergence", "damage_map", "crack_pattern", "envelope",
                   "rose")
 GRID_KINDS = ("two_factor",)  # when stats.json's two_factor is not null
+CROSS_CHECK_KINDS = ("cross_check",)  # when stats.json's cross_check is not null
 OPTIONAL_SECTIONS = ("cross_check", "precision")  # present exactly when the key is not null
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPORT_SCRIPT = os.path.join(os.path.dirname(HERE), "studies", "report.py")
@@ -155,6 +157,8 @@ def check_cited(page, doc):
     summary = {a.get("data-json") for a, _, s in page.cited if s == "summary"}
     for i, cell in enumerate(doc.get("cases") or []):
         name = f"{cell['case']}/{cell['variant']}"
+        if cell.get("cross_check_of"):
+            continue  # a cross-check's companion: its own section
         if ((cell.get("quantities") or {}).get("initiation_stress") or {}).get("n"):
             if f"/cases/{i}/quantities/initiation_stress/mean" not in summary:
                 failures.append(f"the summary does not cite {name}'s mean initiation stress")
@@ -290,7 +294,8 @@ def check_figures(page, report, doc, index):
                 failures.append(f"figure '{kind}' lists {src}, which is not in {report}")
             else:
                 kinds.add(kind)
-    required = REQUIRED_KINDS + (GRID_KINDS if doc.get("two_factor") else ())
+    required = REQUIRED_KINDS + (GRID_KINDS if doc.get("two_factor") else ()) + \
+        (CROSS_CHECK_KINDS if doc.get("cross_check") else ())
     return failures + [f"no figure of kind '{k}' in {index}" for k in required if k not in kinds]
 
 
