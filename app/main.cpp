@@ -178,6 +178,7 @@ int failure_command(const cdem::RunSettings& settings, cdem::Specimen specimen,
         static_cast<double>(r.final_state.bonds.size()) * static_cast<double>(q.steps);
     if (json) {
         std::cout << "{\"output\": \"" << output << "\", \"status\": \"" << q.status
+                  << "\", \"message\": \"" << q.message
                   << "\", \"disks\": " << r.final_state.particles.size()
                   << ", \"bonds\": " << r.final_state.bonds.size() << ", \"steps\": " << q.steps
                   << ", \"seconds\": " << json_number(seconds)
@@ -217,6 +218,8 @@ int failure_command(const cdem::RunSettings& settings, cdem::Specimen specimen,
     std::printf("loading to failure: %s after %lld steps (%.1f s, %.1f ns per bond-step)\n",
                 q.status.c_str(), static_cast<long long>(q.steps), seconds,
                 1e9 * seconds / bond_steps);
+    if (!q.message.empty())
+        std::printf("  %s\n", q.message.c_str());
     std::printf("  peak load %.6g N at %.4g m; first mechanism %s\n", q.peak_load,
                 q.displacement_at_peak, q.first_mechanism.c_str());
     std::printf("  first matrix failure at %.6g N, first interface damage at %.6g N, first "

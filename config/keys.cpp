@@ -424,6 +424,12 @@ std::vector<Key> declare_keys(RunSettings& s) {
         number("failure.stop_load_drop", &s.failure.stop_load_drop, 0.3, "1",
                "the run stops once the load falls below this fraction of its peak",
                between(0.0, 1.0)),
+        number("failure.stop_crack_length", &s.failure.stop_crack_length, 0.0, "specimen heights",
+               "the run also stops (status failed) once its main crack (core/crack.hpp: the "
+               "largest group of failures, failed disks within failure.crack_link joined) is this "
+               "long, for loadings whose load does not fall when a crack forms (indentation: the "
+               "failed disks carry it by contact); 0 = off",
+               between(0.0, 1e3)),
         number("failure.crack_link", &s.failure.crack_link, 3.0, "mean diameters",
                "failed disks whose centres are at most this far apart belong to one crack "
                "(core/crack.hpp), besides those the broken bonds join: a crack that skips a disk "

@@ -284,6 +284,38 @@ void finish_report(FractureResult& out, const Model& m, std::int64_t interface_b
     r.contact_builds = m.contact.list.builds;
 }
 
+bool load_dropped(FractureReport& r, const RunSettings& s, double load, bool has_failed) {
+    if (!has_failed || !(r.peak_load > 0.0) || !(load < s.failure.stop_load_drop * r.peak_load))
+        return false;
+    char text[128];
+    std::snprintf(text, sizeof text, "the load fell below failure.stop_load_drop = %g of its peak",
+                  s.failure.stop_load_drop);
+    r.status = "failed";
+    r.message = text;
+    return true;
+}
+
+bool crack_formed(FractureReport& r, const RunSettings& s, const Model& m, const CrackInput& when,
+                  double height) {
+    if (!(s.failure.stop_crack_length > 0.0))
+        return false;
+    CrackInput in;
+    in.disk_failed_at = when.disk_failed_at;
+    in.bond_broken_at = when.bond_broken_at;
+    in.link_distance = s.failure.crack_link * 2.0 * mean_radius(m.particles);
+    const CrackPattern pattern = crack_pattern(m.particles, m.bonds, in);
+    const double length = pattern.cracks.empty() ? 0.0 : pattern.cracks.front().length / height;
+    if (!(length >= s.failure.stop_crack_length))
+        return false;
+    char text[160];
+    std::snprintf(text, sizeof text,
+                  "the main crack reached %.3g specimen heights (failure.stop_crack_length = %g)",
+                  length, s.failure.stop_crack_length);
+    r.status = "failed";
+    r.message = text;
+    return true;
+}
+
 FractureResult run_to_failure(const RunSettings& s, Specimen specimen, const Progress& progress) {
     if (s.loading.solver == "quasi-static")
         return run_quasi_static(s, std::move(specimen), progress);
@@ -430,6 +462,7 @@ FractureResult run_to_failure(const RunSettings& s, Specimen specimen, const Pro
     previous_reaction = load();
     sample();
     std::int64_t broken_interface_at_peak = 0, broken_interface = 0;
+    std::size_t events_looked_at = 0;
     while (m.step < total) {
         step(m);
         const double u = displacement();
@@ -510,10 +543,13 @@ FractureResult run_to_failure(const RunSettings& s, Specimen specimen, const Pro
                 break;
             }
         }
-        const bool has_failed = !out.events.empty();
-        if (has_failed && r.peak_load > 0.0 && f < s.failure.stop_load_drop * r.peak_load) {
-            r.status = "failed";
+        if (load_dropped(r, s, f, !out.events.empty()))
             break;
+        // The crack's length is looked at on the record samples, when something failed since.
+        if (m.step % s.loading.record_every == 0 && out.events.size() != events_looked_at) {
+            events_looked_at = out.events.size();
+            if (crack_formed(r, s, m, when, out.height))
+                break;
         }
     }
     if (out.curve.back().step != m.step)

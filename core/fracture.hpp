@@ -52,10 +52,11 @@ struct FractureSample {
 };
 
 struct FractureReport {
-    // "failed" (load fell below the stop fraction), "max_strain" (the loading reached its end:
+    // "failed" (the load fell below failure.stop_load_drop of its peak, or the main crack
+    // reached failure.stop_crack_length), "max_strain" (the loading reached its end:
     // loading.strain, or case.displacement for the tools), "unstable"
     std::string status;
-    std::string message;                    // why, for unstable runs
+    std::string message;                    // why a failed or unstable run stopped
     double peak_load, displacement_at_peak; // [N], [m]
     double first_matrix_failure_load;       // NaN when none
     double first_interface_onset_load, first_interface_break_load;
@@ -149,6 +150,18 @@ void describe_cracks(FractureResult& out, const RunSettings& s, const Model& m, 
 // solvers start from it): status "max_strain", no first-event loads (NaN), mechanism "none",
 // no disk failed, no bond broken.
 void start_record(FractureResult& out, std::size_t disks, std::size_t bonds);
+// The stop criteria of a failure run, both solvers'. Each returns true once its criterion holds,
+// and then sets the report's status to "failed" and its message to the reason.
+// failure.stop_load_drop: the load below that fraction of its peak, once something has failed.
+bool load_dropped(FractureReport& r, const RunSettings& s, double load, bool has_failed);
+// failure.stop_crack_length (> 0): the main crack of the failures recorded in `when` so far
+// (core/crack.hpp's grouping and polyline length, failed disks within failure.crack_link
+// joined) at least that many specimen heights long. A load that does not fall as a crack forms
+// (indentation: failed disks carry it by contact) needs it; tension and bending lose their
+// load first. Always false when the key is 0 (off). O(disks + bonds) and the MST of each crack:
+// the solvers call it only when a failure happened since their last call.
+bool crack_formed(FractureReport& r, const RunSettings& s, const Model& m, const CrackInput& when,
+                  double height);
 // The report's totals from the last curve sample and the final bond states: energy balance,
 // energies per mechanism, broken bonds per family, failed disks, debonded fraction at the peak,
 // steps and contact builds.

@@ -1288,10 +1288,8 @@ FractureResult run_quasi_static(const RunSettings& s, Specimen specimen, const P
         if (options.stop_after_events >= 0 &&
             static_cast<std::int64_t>(out.events.size()) >= options.stop_after_events)
             break;
-        if (r.peak_load > 0.0 && lambda * unit.load < s.failure.stop_load_drop * r.peak_load) {
-            r.status = "failed";
+        if (load_dropped(r, s, lambda * unit.load, true) || crack_formed(r, s, m, when, out.height))
             break;
-        }
     }
     if (progress)
         progress(1000, 1000);

@@ -133,6 +133,7 @@ struct FailureSettings {
     double stop_load_drop;    // stop once the load is below this fraction of the peak
     double energy_blowup;     // unstable when kinetic energy exceeds this × the external work
     double crack_link;        // failed disks this close are one crack [mean diameters]
+    double stop_crack_length; // stop once the main crack is this long [specimen heights]; 0: off
 };
 
 // The case a failure run loads (MODEL.md §8): uniaxial tension through the boundary sets of

@@ -298,4 +298,56 @@ TEST(ToolCases, IndentationReportsAPositiveReactionAndClosesItsBalance) {
         EXPECT_GE(r.curve[k].displacement, r.curve[k - 1].displacement);
 }
 
+// failure.stop_crack_length, 0.5 in configs/cases/indentation.toml: the indenter's load does not
+// fall as cracks form (failed disks carry it by contact), so the run ends once the main crack is
+// half the block's height. A block of 600 disks pushed 0.08 H (at the case's 0.04 H a block this
+// small cracks less than half its height) ends failed by it, saying so, with a final main crack
+// at least that long, before the end of its loading; up to there it is the same bits as the run
+// without the criterion, which goes on to the end.
+TEST(ToolCases, IndentationEndsFailedOnceItsMainCrackIsHalfTheHeight) {
+    auto s = indentation();
+    s.packing.disks = 600;
+    s.test_case.displacement = 0.08;
+    ASSERT_EQ(s.failure.stop_crack_length, 0.5);
+    const auto specimen = cdem::build_specimen(s);
+    const auto r = cdem::run_to_failure(s, specimen);
+    auto off = s;
+    off.failure.stop_crack_length = 0.0;
+    const auto o = cdem::run_to_failure(off, specimen);
+    const auto& q = r.report;
+    std::cout << "indentation: " << q.status << " (" << q.message << ") after " << q.steps
+              << " steps, main crack " << q.main_crack_length / r.height << " H; without it "
+              << o.report.status << " after " << o.report.steps << " steps, main crack "
+              << o.report.main_crack_length / o.height << " H\n";
+    EXPECT_EQ(q.status, "failed");
+    EXPECT_NE(q.message.find("failure.stop_crack_length"), std::string::npos) << q.message;
+    EXPECT_GE(q.main_crack_length, 0.5 * r.height);
+    EXPECT_EQ(o.report.status, "max_strain");
+    ASSERT_LT(q.steps, o.report.steps);
+    ASSERT_LE(r.curve.size(), o.curve.size());
+    for (std::size_t k = 0; k < r.curve.size(); ++k) {
+        EXPECT_EQ(r.curve[k].load, o.curve[k].load) << k;
+        EXPECT_EQ(r.curve[k].displacement, o.curve[k].displacement) << k;
+        EXPECT_EQ(r.curve[k].kinetic, o.curve[k].kinetic) << k;
+    }
+    ASSERT_LE(r.events.size(), o.events.size());
+    for (std::size_t k = 0; k < r.events.size(); ++k)
+        EXPECT_EQ(r.events[k].id, o.events[k].id) << k;
+}
+
+// Nothing fails in an elastic run (matrix strength 0: RDEF off; no interface in the block), so
+// there is no crack: with a stop at a crack of 1e-9 heights it runs to the end of its loading.
+TEST(ToolCases, CrackLengthStopDoesNotFireOnAnIntactElasticRun) {
+    auto s = indentation();
+    s.matrix.strength = 0.0;
+    s.failure.stop_crack_length = 1e-9;
+    const auto r = cdem::run_to_failure(s, cdem::build_specimen(s));
+    std::cout << "elastic indentation: " << r.report.status << " after " << r.report.steps
+              << " steps\n";
+    EXPECT_EQ(r.report.status, "max_strain");
+    EXPECT_EQ(r.report.message, "");
+    EXPECT_TRUE(r.events.empty());
+    EXPECT_DOUBLE_EQ(r.curve.back().displacement, s.test_case.displacement * r.height);
+}
+
 } // namespace

@@ -226,6 +226,34 @@ TEST(QuasiStatic, SameInputsGiveTheSameBits) {
     EXPECT_GT(a.report.main_crack_disks, 0);
 }
 
+// failure.stop_crack_length holds for this solver too: with a stop at a main crack of 0.2
+// specimen heights, the small single fibre ends failed by it, saying so, in fewer rounds than
+// its load takes to drop, and up to there it is the run without the stop.
+TEST(QuasiStatic, StopsOnceTheMainCrackReachesItsLength) {
+    auto s = single_fibre("quasi-static");
+    s.failure.stop_crack_length = 0.2;
+    const auto specimen = cdem::build_specimen(s);
+    const auto r = cdem::run_quasi_static(s, specimen);
+    auto off = s;
+    off.failure.stop_crack_length = 0.0;
+    const auto o = cdem::run_quasi_static(off, specimen);
+    std::cout << r.report.status << " (" << r.report.message << ") after " << r.report.steps
+              << " rounds, main crack " << r.report.main_crack_length / r.height
+              << " H; without the stop " << o.report.status << " (" << o.report.message
+              << ") after " << o.report.steps << " rounds, main crack "
+              << o.report.main_crack_length / o.height << " H\n";
+    EXPECT_EQ(r.report.status, "failed");
+    EXPECT_NE(r.report.message.find("failure.stop_crack_length"), std::string::npos);
+    EXPECT_GE(r.report.main_crack_length, 0.2 * r.height);
+    EXPECT_NE(o.report.message.find("failure.stop_load_drop"), std::string::npos);
+    ASSERT_LT(r.report.steps, o.report.steps);
+    ASSERT_LT(r.events.size(), o.events.size());
+    for (std::size_t k = 0; k < r.events.size(); ++k) {
+        EXPECT_EQ(r.events[k].id, o.events[k].id) << k;
+        EXPECT_EQ(r.events[k].load, o.events[k].load) << k;
+    }
+}
+
 TEST(QuasiStatic, IndentationAndElasticRunsAreRefusedWithTheReason) {
     try {
         cdem::config::load_file(source("configs/cases/indentation.toml"),
