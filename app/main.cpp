@@ -538,12 +538,17 @@ int validate_command(const std::vector<std::string>& names, bool json, bool full
         for (const auto& c : cases)
             chosen.push_back(&c);
     bool all_pass = true;
+    std::vector<std::string> failed;
+    std::size_t checks = 0;
     std::ostringstream js;
     js << "[";
     bool first = true;
     for (const auto* c : chosen) {
         for (const auto& r : c->run()) {
             all_pass = all_pass && r.pass;
+            ++checks;
+            if (!r.pass)
+                failed.push_back(r.name);
             if (json) {
                 js << (first ? "" : ", ") << "{\"name\": \"" << r.name << "\", \"quantity\": \""
                    << r.quantity << "\", \"measured\": " << json_number(r.measured)
@@ -559,8 +564,14 @@ int validate_command(const std::vector<std::string>& names, bool json, bool full
             }
         }
     }
-    if (json)
+    if (json) {
         std::cout << js.str() << "]\n";
+    } else {
+        std::printf("validate: %zu of %zu checks pass", checks - failed.size(), checks);
+        for (std::size_t k = 0; k < failed.size(); ++k)
+            std::printf("%s%s", k == 0 ? "; failed: " : ", ", failed[k].c_str());
+        std::printf("\n");
+    }
     return all_pass ? 0 : 1;
 }
 
@@ -1022,15 +1033,16 @@ int main(int argc, char** argv) {
     std::int64_t realisations = 0;
     validate
         ->add_option("--realisations", realisations,
-                     "quasi_static_agreement: realisations per case (default 4, 20 with "
+                     "quasi_static_agreement: realisations per case (default 10, 20 with "
                      "--full), to cut a --full run to the time it has")
         ->check(CLI::PositiveNumber);
-    double explicit_slowdown = 1.0;
+    double explicit_slowdown = 0.0; // not given: the size's own (core/verification.hpp)
     validate
         ->add_option("--explicit-slowdown", explicit_slowdown,
                      "quasi_static_agreement: the explicit runs load this many times more "
-                     "slowly (loading.duration times it; default 1, the cases' own rate): a "
-                     "slower explicit run is closer to the quasi-static limit, and longer")
+                     "slowly (loading.duration times it; default 2 at CI size, 1 with --full: "
+                     "the cases' own rate): a slower explicit run is closer to the quasi-static "
+                     "limit, and longer")
         ->check(CLI::Range(1.0, 100.0));
 
     auto* config = app.add_subcommand("config", "Show configuration keys");

@@ -78,11 +78,12 @@ struct VerificationCase {
 
 struct VerificationOptions {
     bool full = false; // the full sizes instead of CI's reduced ones
-    // quasi_static_agreement: realisations per case (0: 4, or 20 with `full`), for a --full run
-    // cut to what the time allows
+    // quasi_static_agreement: realisations per case (0: 10, or 20 with `full`), for a --full
+    // run cut to what the time allows
     std::int64_t realisations = 0;
-    // quasi_static_agreement: the explicit runs' loading.duration times this (≥ 1)
-    double explicit_slowdown = 1.0;
+    // quasi_static_agreement: the explicit runs' loading.duration times this (≥ 1; 0: 2, or 1
+    // with `full`, the cases' own rate)
+    double explicit_slowdown = 0.0;
     // --full calibration: each shipped calibration config with its material file applied.
     std::vector<RunSettings> calibrated;
     // The shipped cases by name (configs/cases/NAME.toml), read by the caller: the failure
@@ -96,10 +97,14 @@ VerificationResult verify_ddzm_bond(const std::string& softening);
 // A run to failure closes W_ext = U + K + D within 5 %.
 std::vector<VerificationResult> verify_energy_balance(const RunSettings& single_fibre);
 // Seeds plate.packing.seed + k, k < seeds: the main crack initiates at the hole edge (within
-// 2 mean diameters of it) within 20° of θ = ±90° from the load axis, and runs across the load
-// (mean angle within 20° of 90°), in at least 90 % of them.
+// 2 mean diameters of it) within 20° of θ = ±90° from the load axis (`initiation`), and runs
+// across the load (mean angle within 20° of 90°: `path`), each claim in at least its count of
+// seeds; a negative count reports the claim's count without judging it.
+struct PlateHoleCounts {
+    std::int64_t initiation, path;
+};
 std::vector<VerificationResult> verify_plate_hole_crack(const RunSettings& plate,
-                                                        std::int64_t seeds);
+                                                        std::int64_t seeds, PlateHoleCounts needed);
 // 3-point bending (MODEL.md §8): the main crack starts at the bottom face (its first failed
 // disk within 2 mean diameters of it) within one beam height H of mid-span, and grows upward
 // (it reaches half the height, at a mean angle of at least 45° to the beam axis).
@@ -108,15 +113,29 @@ std::vector<VerificationResult> verify_bending_crack(const RunSettings& bending)
 std::vector<VerificationResult> verify_fibre_competition(const RunSettings& single_fibre);
 // The quasi-static solver against the explicit one (core/quasi_static.hpp), `realisations`
 // seeds from each case's packing.seed: per case the mean first-failure load ratio (within 2 %),
-// the share of realisations whose first failure is within one mean diameter (at least 90 %),
-// and the mean peak-load ratio (reported only); beside them, reported only, the share within one
-// diameter of the other site or of its mirror image through the centre line, and both sites of
-// every realisation. The explicit runs load over `explicit_slowdown` times the cases'
-// loading.duration.
+// the number of realisations whose first failure is within one mean diameter (at least the
+// case's count of `sites_needed`), and the mean peak-load ratio (reported only); beside them,
+// reported only, the share within one diameter of the other site or of its mirror image through
+// the centre line, and both sites of every realisation. The explicit runs load over
+// `explicit_slowdown` times the cases' loading.duration.
+struct AgreementCounts {
+    std::int64_t single_fibre, plate;
+};
 std::vector<VerificationResult> verify_quasi_static_agreement(const RunSettings& single_fibre,
                                                               const RunSettings& plate,
                                                               std::int64_t realisations,
+                                                              AgreementCounts sites_needed,
                                                               double explicit_slowdown = 1.0);
+
+// A seeded claim measured to hold in `holds` of `seeds` seeds (bench/validate_rates.py), checked
+// on n seeds: the count required of them, the largest k that n seeds reach with probability at
+// least 0.95 when the claim's rate is the one-sided 95 % Clopper–Pearson lower bound of
+// holds/seeds. At that count a check fails by chance on under 5 % of the sets of n seeds if the
+// rate is what was measured; 0 when that bound is too low for n seeds to show anything.
+struct MeasuredRate {
+    std::int64_t holds, seeds;
+};
+std::int64_t required_count(MeasuredRate measured, std::int64_t n);
 std::vector<VerificationCase> verification_cases(const RunSettings& defaults,
                                                  const VerificationOptions& options = {});
 

@@ -28,9 +28,10 @@ std::vector<cdem::VerificationResult> run_full(const std::string& name) {
 
 // `cdem validate plate_hole_crack --full` (MODEL.md §8): 10 plates of 10⁴ disks (hole radius 10
 // mean diameters) loaded to failure; the main crack starts at the hole edge within 20° of ±90°
-// from the load and runs across it in at least 9 of them. At 2500 disks (hole radius 5
-// diameters) it does not hold (README, Verification): the particle σ_h's spread (CoV 0.4)
-// competes with a concentration zone a few disks across.
+// from the load and runs across it in at least 9 of them. The start holds on these seeds, 1-10;
+// over seeds 1-20 it holds in 13, and at 2500 disks (hole radius 5 diameters) in 8 (README,
+// Verification): the particle σ_h's spread (CoV 0.4) competes with a concentration zone a few
+// disks across.
 TEST(FullSize, PlateWithAHoleCracksFromTheHoleAcrossTheLoad) {
     const auto results = run_full("plate_hole_crack");
     ASSERT_EQ(results.size(), 2u);

@@ -50,10 +50,12 @@ TEST(Verification, PackingMeetsItsTargets) {
     }
 }
 
-// The failure checks of `cdem validate` (MODEL.md §7, §8) at CI size.
+// The failure checks of `cdem validate` (MODEL.md §7, §8) at CI size; quasi_static_agreement
+// (20 explicit runs at half the cases' rate) is left to `cdem validate`, plate_hole_crack's
+// full size to tests/test_full_size.cpp.
 TEST(Verification, FailureChecksHold) {
-    for (const char* name : {"ddzm_bond", "energy_balance", "fibre_competition", "bending_crack"}) {
-        // plate_hole_crack holds at full size only: tests/test_full_size.cpp
+    for (const char* name : {"ddzm_bond", "energy_balance", "fibre_competition", "bending_crack",
+                             "plate_hole_crack"}) {
         const auto results = run_case(name);
         ASSERT_FALSE(results.empty()) << name;
         for (const auto& r : results) {
@@ -87,6 +89,25 @@ TEST(Verification, PlateWithAHoleConcentratesAsKirsch) {
     }
     // The particle scale is the noisier one (MODEL.md §6): the grid averages it.
     EXPECT_GT(particle_scatter, grid_scatter);
+}
+
+// The counts a seeded claim is held to (core/verification.hpp), against SciPy: the one-sided
+// 95 % Clopper-Pearson bound scipy.stats.beta.ppf(0.05, x, m - x + 1) and the largest k with
+// scipy.stats.binom.sf(k - 1, n, bound) >= 0.95 (bench/validate_rates.py prints the same).
+TEST(Verification, RequiredCountsFollowTheRatesLowerBound) {
+    // 20 of 20: bound 0.8609; 6 seeds reach 4 with probability 0.961, 5 with 0.80
+    EXPECT_EQ(cdem::required_count({20, 20}, 6), 4);
+    EXPECT_EQ(cdem::required_count({20, 20}, 10), 7);
+    EXPECT_EQ(cdem::required_count({19, 20}, 10), 6); // bound 0.7839
+    EXPECT_EQ(cdem::required_count({19, 20}, 8), 4);
+    EXPECT_EQ(cdem::required_count({8, 20}, 6), 0); // bound 0.2171: 6 seeds show nothing
+    EXPECT_EQ(cdem::required_count({8, 20}, 20), 2);
+    EXPECT_EQ(cdem::required_count({0, 20}, 10), 0);
+    // never more than the seeds, and more seeds never require fewer
+    for (std::int64_t n = 1; n <= 40; ++n) {
+        EXPECT_LE(cdem::required_count({20, 20}, n), n);
+        EXPECT_LE(cdem::required_count({20, 20}, n), cdem::required_count({20, 20}, n + 1));
+    }
 }
 
 TEST(Verification, EveryCaseHasAUniqueNameAndFiniteResults) {
