@@ -51,11 +51,9 @@ TEST(Verification, PackingMeetsItsTargets) {
 }
 
 // The failure checks of `cdem validate` (MODEL.md §7, §8) at CI size; quasi_static_agreement
-// (20 explicit runs at half the cases' rate) is left to `cdem validate`, plate_hole_crack's
-// full size to tests/test_full_size.cpp.
+// (20 explicit runs at half the cases' rate) is left to `cdem validate`.
 TEST(Verification, FailureChecksHold) {
-    for (const char* name : {"ddzm_bond", "energy_balance", "fibre_competition", "bending_crack",
-                             "plate_hole_crack"}) {
+    for (const char* name : {"ddzm_bond", "energy_balance", "fibre_competition", "bending_crack"}) {
         const auto results = run_case(name);
         ASSERT_FALSE(results.empty()) << name;
         for (const auto& r : results) {
@@ -63,6 +61,19 @@ TEST(Verification, FailureChecksHold) {
             EXPECT_TRUE(r.pass) << r.name;
         }
     }
+}
+
+// `cdem validate plate_hole_crack` at CI size, 6 plates of 2500 disks (a test of its own: 100 s
+// under the sanitizers, beside the others); its full size is tests/test_full_size.cpp's.
+TEST(Verification, PlateWithAHoleCracksAcrossTheLoad) {
+    const auto results = run_case("plate_hole_crack");
+    ASSERT_EQ(results.size(), 2u);
+    for (const auto& r : results) {
+        std::cout << r.name << ": " << r.quantity << " " << r.measured << " (needed " << r.reference
+                  << ")\n";
+        EXPECT_TRUE(r.pass) << r.name;
+    }
+    EXPECT_GT(results[1].reference, 0.0); // the path is judged, not only reported
 }
 
 // `cdem validate cell_size`: the spread of the mesoscale stress falls as the cells grow.
