@@ -3,6 +3,7 @@
 #include "config/keys.hpp"
 #include "config/load.hpp"
 #include "core/verification.hpp"
+#include "test_support.hpp"
 
 #include <gtest/gtest.h>
 
@@ -35,9 +36,5 @@ std::vector<cdem::VerificationResult> run_full(const std::string& name) {
 TEST(FullSize, PlateWithAHoleCracksFromTheHoleAcrossTheLoad) {
     const auto results = run_full("plate_hole_crack");
     ASSERT_EQ(results.size(), 2u);
-    for (const auto& r : results) {
-        std::cout << r.name << ": " << r.quantity << " " << r.measured << " (needed " << r.reference
-                  << ")\n";
-        EXPECT_TRUE(r.pass) << r.name;
-    }
+    cdem::test::expect_every_check_passes(results);
 }

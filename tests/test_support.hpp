@@ -1,14 +1,18 @@
-// Helpers shared by the test files: a fresh folder per test, and a readable "contains" check.
+// Helpers shared by the test files: a fresh folder per test, a readable "contains" check, and the
+// verdicts of `cdem validate`'s cases.
 #pragma once
 
 #include "config/keys.hpp"
 #include "core/specimen.hpp"
+#include "core/verification.hpp"
 #include "test_seed.hpp"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <iostream>
 #include <string>
+#include <vector>
 
 namespace cdem::test {
 
@@ -32,6 +36,15 @@ class TemporaryFolder {
   private:
     std::filesystem::path path_;
 };
+
+// Each result of a verification case printed with what it needed, and expected to pass.
+inline void expect_every_check_passes(const std::vector<cdem::VerificationResult>& results) {
+    for (const auto& r : results) {
+        std::cout << r.name << ": " << r.quantity << " " << r.measured << " (needed " << r.reference
+                  << ")\n";
+        EXPECT_TRUE(r.pass) << r.name;
+    }
+}
 
 // A small seeded packing at the defaults (fast growth), its disks nudged off their rest state
 // so that every beam carries load: the fixture of the stress-sum tests.

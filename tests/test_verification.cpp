@@ -3,6 +3,7 @@
 #include "config/keys.hpp"
 #include "config/load.hpp"
 #include "core/verification.hpp"
+#include "test_support.hpp"
 
 #include <gtest/gtest.h>
 
@@ -68,11 +69,7 @@ TEST(Verification, FailureChecksHold) {
 TEST(Verification, PlateWithAHoleCracksAcrossTheLoad) {
     const auto results = run_case("plate_hole_crack");
     ASSERT_EQ(results.size(), 2u);
-    for (const auto& r : results) {
-        std::cout << r.name << ": " << r.quantity << " " << r.measured << " (needed " << r.reference
-                  << ")\n";
-        EXPECT_TRUE(r.pass) << r.name;
-    }
+    cdem::test::expect_every_check_passes(results);
     EXPECT_GT(results[1].reference, 0.0); // the path is judged, not only reported
 }
 
