@@ -137,6 +137,7 @@ struct FailureSettings {
     double debond_arc;        // a fibre is debonded over at least this arc [°]
     double interface_band;    // a crack point this close to a fibre's edge runs along it
                               // [mean diameters]
+    double stop_crack_length; // stop once the main crack is this long [specimen heights]; 0: off
 };
 
 // The case a failure run loads (MODEL.md §8): uniaxial tension through the boundary sets of
