@@ -562,8 +562,9 @@ def check_report_errors(folder, work):
 
 
 def check_optional_sections():
-    """The sections of stats.json keys `cdem stats` does not write yet: omitted when absent or
-    null, shown (generic tables) when set."""
+    """The sections of the stats.json keys a study may not have (a cross-check, a precision
+    target): omitted when absent or null. (The report of tests/data/study_stats.toml, part
+    report_grid, has both, and check_report.py checks them there.)"""
     sys.path.insert(0, os.path.join(os.path.dirname(HERE), "studies"))
     import report
     for key, section in (("cross_check", report.section_cross_check),
@@ -572,12 +573,6 @@ def check_optional_sections():
             ctx = types.SimpleNamespace(doc=doc, show=lambda names: None)
             if section(ctx) != "":
                 fail(f"stats.json {doc}: the {key} section is not empty")
-        for value in ([{"case": "single_fibre", "p": 0.25}],
-                      {"initiation_stress": {"reached": True, "realisations": 12}}):
-            ctx = types.SimpleNamespace(doc={key: value}, show=lambda names: None)
-            text = section(ctx)
-            if f'<section id="{key}">' not in text or "<table" not in text:
-                fail(f"stats.json {key} = {value}: no {key} section with a table: {text[:300]}")
 
 
 def check_report(cdem, toml, work):
