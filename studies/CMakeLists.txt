@@ -1,8 +1,8 @@
 # The study runner (studies/README.md): study files, seeds, the folder and its records, threads
 # and MPI ranks.
 find_package(Threads REQUIRED)
-add_library(cdem_study study.cpp precision.cpp runner.cpp mpi_runner.cpp analysis.cpp
-  cross_check.cpp stats_output.cpp quantities.cpp)
+add_library(cdem_study study.cpp precision.cpp runner.cpp mpi_runner.cpp specimen_cache.cpp
+  analysis.cpp cross_check.cpp stats_output.cpp quantities.cpp)
 target_include_directories(cdem_study PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cdem_study PUBLIC cdem_config cdem_io cdem_stats Threads::Threads
   PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)

@@ -136,6 +136,7 @@ StudyOutcome hand_out(const ResolvedStudy& study, const std::filesystem::path& d
 StudyOutcome work_for_rank_zero(const ResolvedStudy& study, const std::filesystem::path& dir,
                                 int rank) {
     StudyOutcome out;
+    SpecimenCache specimens; // this rank's: paired realisations it is handed share theirs
     std::int64_t message[4] = {0, 0, -1, -1};
     int tag = tag_request;
     for (;;) {
@@ -145,8 +146,8 @@ StudyOutcome work_for_rank_zero(const ResolvedStudy& study, const std::filesyste
         if (item[0] < 0)
             return out;
         try {
-            const io::RecordStamp s =
-                run_realisation(study, {static_cast<std::size_t>(item[0]), item[1]}, dir);
+            const io::RecordStamp s = run_realisation(
+                study, {static_cast<std::size_t>(item[0]), item[1]}, dir, &specimens);
             const bool normal = s.status == "failed" || s.status == "max_strain";
             message[0] = normal ? 1 : 2;
             message[1] = static_cast<std::int64_t>(1e3 * s.run_time);

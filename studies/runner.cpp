@@ -419,7 +419,7 @@ std::int64_t shard_size(const ResolvedStudy& study, int shard, int shards) {
 }
 
 io::RecordStamp run_realisation(const ResolvedStudy& study, const WorkItem& item,
-                                const fs::path& dir) {
+                                const fs::path& dir, SpecimenCache* specimens) {
     const Cell& cell = study.cells[item.cell];
     const RealisationSeeds seeds = realisation_seeds(study.definition, cell, item.realisation);
     io::RecordStamp stamp;
@@ -443,11 +443,11 @@ io::RecordStamp run_realisation(const ResolvedStudy& study, const WorkItem& item
         resolved = config::to_toml(settings, false);
         settings.solver.check_state = settings.solver.check_state || study.check_state;
         const double limit = study.definition.time_limit;
-        result =
-            run_to_failure(settings, build_specimen(settings), [&](std::int64_t, std::int64_t) {
-                if (limit > 0.0 && elapsed() > limit)
-                    throw TimeLimitReached{};
-            });
+        Specimen specimen = specimens ? specimens->get(settings) : build_specimen(settings);
+        result = run_to_failure(settings, std::move(specimen), [&](std::int64_t, std::int64_t) {
+            if (limit > 0.0 && elapsed() > limit)
+                throw TimeLimitReached{};
+        });
         stamp.status = result.report.status;
         stamp.message = result.report.message;
         ran = true;
@@ -487,6 +487,7 @@ struct Pool {
     std::exception_ptr fatal;
     std::mutex lock;
     std::condition_variable wake;
+    SpecimenCache specimens;
 
     void report() {
         p.total = p.done + static_cast<std::int64_t>(in_flight + queue.size());
@@ -517,7 +518,7 @@ struct Pool {
             io::RecordStamp s;
             std::exception_ptr error;
             try {
-                s = run_realisation(study, item, dir);
+                s = run_realisation(study, item, dir, &specimens);
             } catch (...) {
                 // the record could not be written (disk full, folder gone): an error of the
                 // study; the other threads finish what they hold

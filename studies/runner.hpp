@@ -17,6 +17,7 @@
 #pragma once
 
 #include "io/study_file.hpp"
+#include "specimen_cache.hpp"
 #include "study.hpp"
 
 #include <cstdint>
@@ -148,9 +149,12 @@ std::int64_t shard_size(const ResolvedStudy& study, int shard, int shards);
 
 // Runs one realisation and writes its record. Never throws for the realisation's own failures
 // (bad layout, instability, time limit, any exception): they are recorded with their status and
-// message. Throws only when the record cannot be written.
+// message. Throws only when the record cannot be written. Its specimen comes from `specimens`
+// when given (shared with the other variants on the same packing, specimen_cache.hpp), else it
+// is built.
 io::RecordStamp run_realisation(const ResolvedStudy& study, const WorkItem& item,
-                                const std::filesystem::path& dir);
+                                const std::filesystem::path& dir,
+                                SpecimenCache* specimens = nullptr);
 
 // Runs the pending realisations on threads (one realisation per thread at a time, dynamic
 // order), then merges unless sharded.
