@@ -1245,10 +1245,13 @@ class Cite:
 
 
 def value_format(ctx, name, x):
-    """The format of a quantity's value in sentences: fractions with two decimals, else one
-    decimal from 100 up and three significant digits below, as fixed decimals (an interval
-    written with its mean's format keeps its trailing zeros: [1.38, 2.00])."""
+    """The format of a quantity's value in sentences: fractions with two decimals (two
+    significant digits below 0.1: 0.068, 0.0012), else one decimal from 100 up and three
+    significant digits below, as fixed decimals (an interval written with its mean's format
+    keeps its trailing zeros: [1.38, 2.00])."""
     if (ctx.gloss.quantities.get(name) or {}).get("unit") == "1":
+        if is_number(x) and 0 < abs(x) < 0.1:
+            return f".{min(6, 1 - math.floor(math.log10(abs(x))))}f"
         return ".2f"
     if not is_number(x) or x == 0:
         return ".2f"
